@@ -2,7 +2,8 @@
 
 For uniform decks (the airfoil section of Table 1 continuous over 1 to 100 spans of 200 m, 5 m
 elements) and a cable-stayed bridge (the three-span model of data/models/build_three_span.py with
-its deck and pylons meshed r = 1, 4, 16 times finer, the stays where they were), from 244 to
+its deck and pylons meshed r = 1, 4, 16 times finer, the stays on the same anchors with the same
+tensions), from 244 to
 24,000 DOFs, it prints: DOFs, the solver, the number of
 K solved in full, time per K of the sweep, the floor (one sparse LU of T(s) and one solve at the
 same size, measured in the same run), the total time of the default ``direct`` run, peak memory
@@ -20,7 +21,6 @@ more members, not shorter ones.  One size:  ... bench_direct.py --one deck 667 s
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import resource
 import subprocess
@@ -65,19 +65,19 @@ def viaduct(n_spans: int):
 
 
 def build(kind: str, size: int):
+    """The model of one size: a viaduct of ``size`` spans or the three-span bridge meshed ``size``
+    times finer."""
+    from multi_pylon import multi_pylon, three_span
+
     if kind == "deck":
         return viaduct(size)
-    spec = importlib.util.spec_from_file_location("build_three_span", ROOT / "data" / "models" / "build_three_span.py")
-    builder = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(builder)
     if size == 1:
         from flutterlab.fem import Model
 
         return Model.from_json(ROOT / "data" / "models" / "three_span_cable_stayed.json")
-    builder.MAIN_ELEMENTS = builder.MAIN_ELEMENTS * size
-    return builder.build(side_elements=builder.SIDE_ELEMENTS * size, tower_element_length=25.0 / size,
-                         main_anchors=[k * size for k in builder.MAIN_ANCHOR_NODES],
-                         side_anchors=[k * size for k in builder.SIDE_ANCHOR_NODES])
+    # the two-pylon bridge is the three-span one (to round-off at size 1), its stays' tensions
+    # those of the r = 1 anchor spacing at every refinement
+    return multi_pylon(2, size, main_spans=[three_span().MAIN_SPAN])
 
 
 def damping_of(kind):
