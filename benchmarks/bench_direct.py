@@ -1,22 +1,34 @@
 """Benchmark of the direct (full-order) flutter solver at a real bridge's scale (issue 9; not a test).
 
-For uniform decks (the airfoil section of Table 1 continuous over 1 to 100 spans of 200 m, 5 m
-elements) and a cable-stayed bridge (the three-span model of data/models/build_three_span.py with
-its deck and pylons meshed r = 1, 4, 16 times finer, the stays on the same anchors with the same
-tensions), from 244 to
-24,000 DOFs, it prints: DOFs, the solver, the number of
-K solved in full, time per K of the sweep, the floor (one sparse LU of T(s) and one solve at the
-same size, measured in the same run), the total time of the default ``direct`` run, peak memory
-(the process's maximum resident set, each size in its own process), and U_f, omega_f.  Then the
-fitted exponent of the cost per K against DOFs; the agreement with the dense solver where both
-run (on a short grid around the onset above 1,000 DOFs: the dense solve costs (2n)^3 per K);
-and the convergence of multimode with 30, 60 and 120 modes to direct on a large model.
+Three families of models, each grown as a real bridge grows where it can be:
+
+- "deck": uniform decks (the airfoil section of Table 1 continuous over 1, 5 and 17 spans of 200 m,
+  5 m elements, on piers holding the deck vertically, laterally and in torsion);
+- "cable-stayed": the three-span bridge of data/models/build_three_span.py with its deck and pylons
+  meshed r = 1, 4, 16 times finer (the stays on the same anchors with the same tensions);
+- "multi-pylon": the multi-pylon cable-stayed bridge of benchmarks/multi_pylon.py, N = 4, 8, 12
+  pylons (the three-span model's deck, pylons and stay fans, main spans 385 to 424 m) at r = 16,
+  7,834 to 23,890 DOFs; N = 2 is the cable-stayed r = 16 model, whose row the scaling fit reuses.
+
+The 24,000-DOF case is the 12-pylon bridge.  The 100-span viaduct (23,702 DOFs) is no longer run:
+it is not a sensible flutter model (its 30 lowest modes are all vertical and axial pass-band
+modes, no torsion; the piers' torsional bearings make the 17-span deck's torsion modes 17-fold
+degenerate), and the cable-stayed mesh is not refined beyond r = 16: pylon elements of 0.3 m
+(r = 96) make ||K_s|| / ||M|| so large that round-off alone moves the low eigenvalues by about
+1e-3 (eps ||K_s|| / (||M|| omega)), with any solver; a 24,000-DOF bridge has more members, not
+shorter ones.
+
+For each size it prints: DOFs, the solver, the number of K solved in full, time per K of the
+sweep, the floor (one sparse LU of T(s) and one solve at the same size, measured in the same run),
+the total time of the default ``direct`` run, peak memory (the process's maximum resident set, each
+size in its own process), and U_f, omega_f.  Then the fitted exponent of the cost per K against
+DOFs; the agreement with the dense solver where both run (on a short grid around the onset above
+1,000 DOFs: the dense solve costs (2n)^3 per K); and the convergence of multimode with 30, 60 and
+120 modes to direct on the largest cable-stayed model of the quick set.
 
 Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_direct.py [--quick]
-(--quick stops at about 4,500 DOFs.)  The cable-stayed mesh is not refined further: pylon
-elements of 0.3 m (r = 96) make ||K_s|| / ||M|| so large that round-off alone moves the low
-eigenvalues by about 1e-3 (eps ||K_s|| / (||M|| omega)), with any solver; a 24,000-DOF bridge has
-more members, not shorter ones.  One size:  ... bench_direct.py --one deck 667 sparse
+(--quick stops at about 4,500 DOFs.)  One size:  ... bench_direct.py --one multi-pylon 12 sparse
+(kinds: deck <spans>, cable-stayed <r>, multi-pylon <pylons>).
 """
 
 from __future__ import annotations
@@ -33,9 +45,14 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-#: (kind, size): uniform decks by elements, cable-stayed by mesh refinement factor.
-SIZES = [("deck", 1), ("deck", 5), ("deck", 17), ("deck", 100),
-         ("cable-stayed", 1), ("cable-stayed", 4), ("cable-stayed", 16)]
+#: (kind, size): uniform decks by spans, cable-stayed by mesh refinement factor, multi-pylon by pylons.
+SIZES = [("deck", 1), ("deck", 5), ("deck", 17),
+         ("cable-stayed", 1), ("cable-stayed", 4), ("cable-stayed", 16),
+         ("multi-pylon", 4), ("multi-pylon", 8), ("multi-pylon", 12)]
+#: The multi-pylon bridge's mesh: the finest cable-stayed one, never finer.
+MULTI_PYLON_REFINEMENT = 16
+#: Rows of another kind that are a family's member too: multi_pylon(2, r) is the cable-stayed model at r.
+SAME_MODEL = {("cable-stayed", MULTI_PYLON_REFINEMENT): ("multi-pylon", 2)}
 #: Elements per 200 m span of the uniform deck (5 m elements).
 PER_SPAN = 40
 QUICK_LIMIT = 4_500
@@ -65,12 +82,16 @@ def viaduct(n_spans: int):
 
 
 def build(kind: str, size: int):
-    """The model of one size: a viaduct of ``size`` spans or the three-span bridge meshed ``size``
-    times finer."""
+    """The model of one size: a viaduct of ``size`` spans, the three-span bridge meshed ``size``
+    times finer, or a bridge of ``size`` pylons."""
     from multi_pylon import multi_pylon, three_span
 
     if kind == "deck":
         return viaduct(size)
+    if kind == "multi-pylon":
+        return multi_pylon(size, MULTI_PYLON_REFINEMENT)
+    if kind != "cable-stayed":
+        raise ValueError(f"unknown kind {kind!r}; use deck, cable-stayed or multi-pylon")
     if size == 1:
         from flutterlab.fem import Model
 
@@ -81,7 +102,7 @@ def build(kind: str, size: int):
 
 
 def damping_of(kind):
-    return 0.003 if kind == "cable-stayed" else DAMPING
+    return DAMPING if kind == "deck" else 0.003
 
 
 def floor(problem, K):
@@ -159,9 +180,19 @@ def print_row(r):
           f"{r['total']:>8.2f} {r['peak_MB']:>8.0f} {r['U']:>10.4f} {r['omega']:>8.5f}", flush=True)
 
 
+def families(rows):
+    """Rows by kind, each family with the rows of other kinds that are its members (SAME_MODEL)."""
+    out = {}
+    for r in rows:
+        out.setdefault(r["kind"], []).append(r)
+        alias = SAME_MODEL.get((r["kind"], r["size"]))
+        if alias is not None:
+            out.setdefault(alias[0], []).append(r)
+    return {kind: sorted(mine, key=lambda r: r["n"]) for kind, mine in out.items()}
+
+
 def print_exponents(rows):
-    for kind in ("deck", "cable-stayed"):
-        mine = [r for r in rows if r["kind"] == kind]
+    for kind, mine in families(rows).items():
         if len(mine) >= 2:
             slope = np.polyfit(np.log([r["n"] for r in mine]), np.log([r["per_K"] for r in mine]), 1)[0]
             print(f"{kind}: cost per K ~ DOFs^{slope:.2f} over {mine[0]['n']}-{mine[-1]['n']} DOFs (target <= 1.3)")
