@@ -1,9 +1,13 @@
 """The eigen-solve of Eq. (14): the batched companion form and Newton's single-pair refinement."""
 
+import io
+import sys
+
 import numpy as np
 import pytest
+from test_flutter_direct import cantilever
 
-from flutterlab.flutter.eigen import newton_eigenpair, solve_companion
+from flutterlab.flutter.eigen import newton_eigenpair, solve_companion, sweep
 
 
 def random_pencil(n, seed):
@@ -43,3 +47,43 @@ def test_newton_reports_failure_instead_of_a_wrong_answer():
     mass, damping, stiffness = random_pencil(6, 0)
     # a zero starting vector cannot be normalized: no answer rather than nonsense
     assert newton_eigenpair(mass, damping, stiffness, 1j, np.zeros(6)) is None
+
+
+class _Terminal(io.StringIO):
+    """A captured stderr that says it is a terminal."""
+
+    def isatty(self):
+        return True
+
+
+@pytest.fixture(scope="module")
+def small_direct_problem():
+    from flutterlab.flutter.direct import direct_problem
+
+    problem, _ = direct_problem(cantilever(2), damping=0.01, solver="dense")
+    return problem
+
+
+@pytest.mark.parametrize("progress, terminal, chunk, shown", [
+    (True, True, 1, True),  # a large model's sweep on a terminal: the bar
+    (True, False, 1, False),  # stderr redirected to a file or a pipe (a log, CI): no bar
+    (False, True, 1, False),  # a small model: no bar
+    (True, True, None, False),  # one block: nothing to show progress over
+])
+def test_direct_sweep_shows_a_progress_bar_only_over_several_blocks_on_a_terminal(
+        small_direct_problem, monkeypatch, progress, terminal, chunk, shown):
+    problem = small_direct_problem
+    K = np.array([0.2, 0.5, 1.0])
+    quiet = sweep(problem, K, chunk=chunk)
+    stderr = _Terminal() if terminal else io.StringIO()
+    monkeypatch.setattr(sys, "stderr", stderr)
+    monkeypatch.setattr(problem, "progress", progress)
+    eigen = sweep(problem, K, chunk=chunk)
+    bar = f"direct, {problem.n} DOFs"
+    assert (bar in stderr.getvalue()) is shown
+    if shown:
+        assert "0/3" in stderr.getvalue()  # tqdm's first render: no K of 3 solved yet
+    else:
+        assert stderr.getvalue() == ""
+    # the bar only reports: the roots are those of the quiet sweep
+    np.testing.assert_array_equal(eigen.lam, quiet.lam)
