@@ -157,22 +157,27 @@ def run_child(*args) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def convergence(kind, size, reference):
-    """multimode with 30, 60, 120 modes against direct (same Rayleigh ratios)."""
-    from flutterlab.fem import modal
+def multimode_by_count(modes, counts, zeta):
+    """multimode on the first m of ``modes`` for each m in ``counts``, with the Rayleigh damping
+    that gives ``zeta`` at the first two modes (as ``direct``): [(m, critical state or None)]."""
     from flutterlab.flutter import multimode
     from flutterlab.flutter.direct import rayleigh_coefficients
 
-    model = build(kind, size)
-    modes = modal(model, 120)
-    a0, a1 = rayleigh_coefficients([(modes.omega[0], damping_of(kind)), (modes.omega[1], damping_of(kind))])
+    a0, a1 = rayleigh_coefficients([(modes.omega[0], zeta), (modes.omega[1], zeta)])
     rows = []
-    for m in (2, 30, 60, 120):
+    for m in counts:
         selected = modes.select(list(range(m)))
         xi = a0 / (2 * selected.omega) + a1 * selected.omega / 2
-        c = multimode(selected, damping=xi).critical
-        rows.append((m, c.U, c.omega, (c.U - reference["U"]) / reference["U"]))
+        rows.append((m, multimode(selected, damping=xi).critical))
     return rows
+
+
+def convergence(kind, size, reference):
+    """multimode with 2, 30, 60, 120 modes against direct (same Rayleigh ratios)."""
+    from flutterlab.fem import modal
+
+    rows = multimode_by_count(modal(build(kind, size), 120), (2, 30, 60, 120), damping_of(kind))
+    return [(m, c.U, c.omega, (c.U - reference["U"]) / reference["U"]) for m, c in rows]
 
 
 def print_row(r):

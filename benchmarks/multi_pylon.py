@@ -130,3 +130,49 @@ def n_pylons_for(dofs: int, refinement: int = 16) -> int:
     """The number of pylons whose bridge has about ``dofs`` DOFs (after constraints)."""
     two, three = (multi_pylon(n, refinement).assemble().n for n in (2, 3))
     return 2 + max(0, round((dofs - two) / (three - two)))
+
+
+def element_lengths(model) -> dict:
+    """Shortest and longest beam of the deck and of the pylons [m]."""
+    lengths = {"deck": [], "pylon": []}
+    for beam in model.beams:
+        a, b = (model.nodes[node] for node in beam.nodes)
+        lengths["deck" if beam.deck is not None else "pylon"].append(float(np.linalg.norm(b - a)))
+    return {kind: (min(values), max(values)) for kind, values in lengths.items()}
+
+
+def well_posedness(n_pylons: int, coarse: int = 8, fine: int = 16, n_modes: int = 30):
+    """Print what makes the bridge a sensible flutter benchmark: DOFs and element lengths, the
+    change of the first ten natural frequencies from refinement ``coarse`` to ``fine``, the
+    ``n_modes`` lowest modes, and multimode's U_f with 30, 60 and 120 modes (0.3 % Rayleigh)."""
+    import resource
+    import time
+
+    from bench_direct import multimode_by_count
+
+    from flutterlab.fem import modal
+
+    start = time.perf_counter()
+    model = multi_pylon(n_pylons, fine)
+    modes = modal(model, 120)
+    elapsed = time.perf_counter() - start
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"{n_pylons} pylons, main spans {', '.join(f'{s:.1f}' for s in staggered_spans(n_pylons))} m")
+    print(f"r = {fine}: {model.assemble().n} DOFs; build + modal(120) {elapsed:.1f} s, peak {peak:.0f} MB")
+    for kind, (low, high) in element_lengths(model).items():
+        print(f"  {kind} elements {low:.3f} to {high:.3f} m")
+    omega_coarse = modal(multi_pylon(n_pylons, coarse), 10).omega
+    change = np.abs(omega_coarse / modes.omega[:10] - 1)
+    print(f"first 10 frequencies, r = {coarse} against r = {fine}: relative change "
+          + " ".join(f"{c:.1e}" for c in change))
+    print(modes.table[["label", "omega", "dominant"]].head(n_modes).T.to_string())
+    for m, c in multimode_by_count(modes, (30, 60, 120), 0.003):
+        print(f"multimode, {m:>3} modes: " + ("no flutter" if c is None else
+              f"U_f = {c.U:.4f} m/s, omega_f = {c.omega:.5f} rad/s, K_f = {c.K:.5f} ({c.mode})"), flush=True)
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    well_posedness(int(sys.argv[1]) if len(sys.argv) > 1 else 12)
