@@ -15,7 +15,9 @@ between them get slightly less, modes outside slightly more), or the two pairs
 At each K the roots that continue the followed natural modes are found, matched by
 frequency and shape to the reduced problem on those modes (:class:`ModalPredictor`):
 densely (every root of the companion matrix; models below AUTO_SPARSE_DOF DOFs, and the
-reference) or sparsely (shift-invert Arnoldi, one sparse LU per K and shift, :mod:`.sparse`).
+reference) or sparsely (Eq. 14 projected on the natural modes and expanded by inverse
+iteration until its roots converge, :mod:`.projected`; where that fails, shift-invert Arnoldi
+with one sparse LU per K and shift, :mod:`.sparse`).
 The K loop does not depend on how it is solved.
 """
 
@@ -27,7 +29,7 @@ import scipy.sparse as sp
 
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
-from . import inputs
+from . import inputs, projected
 from .analysis import ERROR_SAFETY, run
 from .eigen import (OVERDAMPED_RATIO, Eigen, companion_roots, newton_eigenpair,
                     select_continuing)
@@ -123,10 +125,11 @@ class DirectProblem:
     ``followed`` (n, n_b) are the mass-normalized shapes of the natural modes whose branches are
     followed, ``natural = (omega, index)`` the frequencies (rad/s) of all computed natural modes
     and the indices of the followed ones among them (to count the roots near the followed band),
-    ``solver`` "dense" or "sparse".
+    ``solver`` "dense" or "sparse", ``natural_shapes`` (n, p0) all computed natural modes (the
+    starting basis of the sparse solver's projected path, :mod:`.projected`; default ``followed``).
     """
 
-    def __init__(self, asm, terms, rho, rayleigh, B_ref, followed, natural, solver):
+    def __init__(self, asm, terms, rho, rayleigh, B_ref, followed, natural, solver, natural_shapes=None):
         self.B_ref, self.rho, self.terms, self.solver = float(B_ref), rho, list(terms), solver
         self.n, self.asm = asm.n, asm
         a0, a1 = rayleigh
@@ -142,9 +145,19 @@ class DirectProblem:
         self._natural_top = float(natural.max())
         self.progress = self.n >= PROGRESS_DOF
         self.vector_dtype = complex if self.n < SINGLE_PRECISION_DOF else np.complex64
+        # how the sparse solver's K were solved: projected or by Arnoldi, with the projected
+        # path's expansions and sparse LUs in all (benchmarks and tests read them)
+        self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0}
         if solver == "sparse":
             # sparse, never n x n dense: mass_stack gives a list of sparse matrices (see there)
             self.mass, self.damping, self.stiffness = asm.M.tocsc(), damping, asm.K.tocsc()
+            # the projected path's starting basis: the natural modes, orthonormalized once, with
+            # their K-independent products and the followed shapes' coordinates in it
+            basis = followed if natural_shapes is None else natural_shapes
+            self._basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
+            self._basis_products = (damping @ self._basis, self.stiffness @ self._basis)
+            self._followed_coordinates = self._basis.T @ followed
+            self._previous = None
         if solver == "dense":
             self.mass, self.damping, self.stiffness = asm.M.toarray(), damping.toarray(), asm.K.toarray()
             n = self.n
@@ -178,13 +191,51 @@ class DirectProblem:
         """The followed branches' roots at each K of the block (:func:`.eigen.sweep` calls it)."""
         K = np.asarray(K, dtype=float)
         lam_p, y_p = self.predictor.predict(K)
-        shapes_p = np.einsum("im,kmb->kib", self.predictor.shapes, y_p)
-        shapes_p /= np.linalg.norm(shapes_p, axis=1, keepdims=True)
         if self.solver == "dense":
-            return self._solve_dense(K, lam_p, shapes_p)
-        parts = [self._solve_sparse(k, lam_p[j], shapes_p[j]) for j, k in enumerate(K)]
+            return self._solve_dense(K, lam_p, self._predicted_shapes(y_p))
+        parts = []
+        for j, k in enumerate(K):
+            found = self._solve_projected(k, lam_p[j], y_p[j])
+            if found is None:
+                self.counts["arpack"] += 1
+                found = self._solve_sparse(k, lam_p[j], self._predicted_shapes(y_p[j:j + 1])[0])
+            else:
+                self.counts["projected"] += 1
+            parts.append(found)
         return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
                      np.stack([p[2] for p in parts]))
+
+    def _predicted_shapes(self, y_p):
+        """The predicted branches' shapes ``Phi y`` (nK, n, n_b), unit columns."""
+        shapes = np.einsum("im,kmb->kib", self.predictor.shapes, y_p)
+        return shapes / np.linalg.norm(shapes, axis=1, keepdims=True)
+
+    def _solve_projected(self, K, lam_p, y_p):
+        """The followed roots by nonlinear Rayleigh-Ritz from the natural modes (:mod:`.projected`),
+        or None when it does not converge (then shift-invert Arnoldi solves this K)."""
+        mt_values = self.pencil.mass_values(K)
+        mats, norms = self.pencil.coefficients(K)
+        groups = _groups(lam_p)
+        solves = projected.ShiftedSolves(self.pencil, mt_values)
+        projection = projected.Projection(mats, norms, self._basis, (mats[0] @ self._basis,) + self._basis_products)
+        if self._previous is not None:
+            # warm start: the roots converged at the last K solved continue into this one
+            projection.expand(self._previous)
+        coordinates = self._followed_coordinates @ y_p
+        coordinates /= np.linalg.norm(coordinates, axis=0)
+        try:
+            found = projected.projected_roots(projection, solves, groups, coordinates, lam_p, select_continuing)
+        except ModelError:  # the reduced problem singular at its shift
+            found = None
+        if found is None:
+            return None
+        lam, X, R, shifts, iterations, moved = found
+        self.counts["expansions"] += iterations
+        self.counts["factorizations"] += solves.factorizations
+        error = np.maximum(error_estimate(mats, lam, projected.corrected_vectors(solves, groups, shifts, X, R)), moved)
+        lam, X, error = _checked(mats, norms, lam, X, K, error)
+        self._previous = X
+        return lam, X.astype(self.vector_dtype), error
 
     def _solve_dense(self, K, lam_p, shapes_p):
         mass = self.mass_stack(K)
@@ -202,8 +253,7 @@ class DirectProblem:
     def _solve_sparse(self, K, lam_p, shapes_p):
         """One shift per group of CLUSTER branches adjacent in frequency; the union of their roots
         (duplicates merged) is matched to the predictions."""
-        order = np.argsort(lam_p.imag)
-        groups = [order[i:i + CLUSTER] for i in range(0, len(order), CLUSTER)]
+        groups = _groups(lam_p)
         ks = [None] * len(groups)
         found = [None] * len(groups)
         for _ in range(ENLARGEMENTS + 1):
@@ -211,7 +261,7 @@ class DirectProblem:
                 if found[g] is not None:
                     continue
                 lam_g = lam_p[members]
-                shift = complex(lam_g.real.mean(), 0.5 * (lam_g.imag.min() + lam_g.imag.max()))
+                shift = projected.band_shift(lam_g)
                 radius = max(float(np.abs(lam_g - shift).max()), MIN_RADIUS * abs(shift))
                 ks[g] = ks[g] or self._roots_within(lam_p, shift, SHIFT_MARGIN * radius) + EXTRA_ROOTS
                 v0 = np.concatenate([shapes_p[:, members].sum(axis=1), shapes_p[:, members] @ lam_g])
@@ -240,6 +290,12 @@ class DirectProblem:
         return count
 
 
+def _groups(lam_p, size=CLUSTER):
+    """The branches in groups of ``size`` adjacent in frequency (one shift each)."""
+    order = np.argsort(lam_p.imag)
+    return [order[i:i + size] for i in range(0, len(order), size)]
+
+
 def _merge(lams, vectors):
     """The union of several shifts' roots, a root found twice kept once: ``(lam, X, owner)``."""
     lam, X = np.concatenate(lams), np.concatenate(vectors, axis=1)
@@ -260,7 +316,7 @@ def _damped_roots(omega, a0, a1) -> np.ndarray:
     return np.concatenate([(-b + disc) / 2, (-b - disc) / 2])
 
 
-def _checked(mats, norms, lam, X, K):
+def _checked(mats, norms, lam, X, K, error=None):
     """The roots with their error estimates, every one verified.
 
     A pair whose backward error exceeds RESIDUAL_TOLERANCE is refined by Newton, else the solve
@@ -269,11 +325,12 @@ def _checked(mats, norms, lam, X, K):
     what the low branches feel, and the eigenvalue error it allows grows with the model.  So a
     root whose error estimate exceeds ACCURACY |lambda|, or whose damping's sign the solve does
     not resolve (estimate above |sigma| / ERROR_SAFETY, but above round-off), is polished by
-    Newton too.  Returns ``(lam, X, error)``.
+    Newton too.  ``error``: the estimates when the caller has them (a projected solve, whose
+    Galerkin pairs make :func:`.sparse.error_estimate` read zero).  Returns ``(lam, X, error)``.
     """
     lam, X = np.array(lam), np.array(X)
     eta = backward_error(mats, norms, lam, X)
-    error = error_estimate(mats, lam, X)
+    error = error_estimate(mats, lam, X) if error is None else np.array(error, dtype=float)
     unresolved = ((ERROR_SAFETY * error >= np.abs(lam.real)) & (error > POLISHED * np.abs(lam))) | \
         (error > ACCURACY * np.abs(lam))
     for b in np.flatnonzero(~(eta < RESIDUAL_TOLERANCE) | unresolved):
@@ -388,7 +445,8 @@ def _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, s
     followed = np.flatnonzero(xi < OVERDAMPED_RATIO)[:n_branches]
     if followed.size == 0:
         followed = np.array([0])
-    problem = DirectProblem(asm, terms, rho, rayleigh, B_ref, shapes[:, followed], (omega, followed), chosen)
+    problem = DirectProblem(asm, terms, rho, rayleigh, B_ref, shapes[:, followed], (omega, followed), chosen,
+                            natural_shapes=shapes)
     return problem, modes
 
 
@@ -406,8 +464,9 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     exceeds OVERDAMPED_RATIO are not followed.
 
     ``solver``: "dense" (every root of the 2n x 2n companion matrix; the reference, for
-    small models), "sparse" (shift-invert Arnoldi with one sparse LU per K, :mod:`.sparse`)
-    or "auto" (dense below AUTO_SPARSE_DOF DOFs).  ``damping``: one ratio (Rayleigh through
+    small models), "sparse" (nonlinear Rayleigh-Ritz from the natural modes, :mod:`.projected`,
+    with shift-invert Arnoldi, :mod:`.sparse`, where it does not converge) or "auto" (dense
+    below AUTO_SPARSE_DOF DOFs).  ``result.problem.counts`` says how many K each path solved.  ``damping``: one ratio (Rayleigh through
     modes 1 and ``n_modes_for_damping``) or ``((omega_1, xi_1), (omega_2, xi_2))``; a ratio
     above 0.2 is refused as a likely percentage (write a real one as ``"50%"``).  ``K``: the
     grid of reduced frequencies on the first deck's width (default: as :func:`multimode`).

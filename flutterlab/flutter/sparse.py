@@ -1,5 +1,10 @@
 r"""The sparse eigen-solver of Eq. (14): shift-invert Arnoldi on the linearized quadratic problem.
 
+The sparse direct solver first tries the projected solve of :mod:`.projected` (nonlinear
+Rayleigh-Ritz from the natural modes, several times cheaper: no Arnoldi restarts, no
+orthogonalization against 2n-vectors); the search of this module is its fallback at any K
+where that does not converge, and the complete search near each group of branches.
+
 Choice.  At each reduced frequency only the ``n_b`` roots that continue the followed natural
 modes are wanted, out of ``2n``.  Of the two anchors of the issue -- a polynomial Krylov
 method (SLEPc's TOAR) or ARPACK's shift-invert mode on a linearization -- scipy offers the

@@ -78,7 +78,7 @@ class Tracked:
 
 def mac_matrix(left, right) -> np.ndarray:
     """MAC between every column of ``left`` and of ``right`` (unit columns), (..., n, m)."""
-    return np.abs(np.einsum("...ia,...ic->...ac", left.conj(), right)) ** 2
+    return np.abs(np.conj(np.swapaxes(left, -1, -2)) @ right) ** 2
 
 
 def assignment_cost(mac, lam_predicted, lam_previous, lam_candidates) -> np.ndarray:
@@ -97,7 +97,7 @@ def track(eigen: Eigen) -> Tracked:
     order = np.argsort(eigen.K)
     K, lam, vec = eigen.K[order], eigen.lam[order], eigen.vectors[order]
     n_K, n = lam.shape
-    # MAC between raw solutions of neighbours, all steps in one einsum: raw[j+1] vs raw[j]
+    # MAC between raw solutions of neighbours, all steps in one product: raw[j+1] vs raw[j]
     raw_mac = mac_matrix(vec[1:], vec[:-1]) if n_K > 1 else np.empty((0, n, n))
     perm = np.empty((n_K, n), dtype=int)
     perm[-1] = np.argsort(lam[-1].imag)

@@ -1,0 +1,282 @@
+r"""The sparse solver's fast path: Eq. (14) projected on the natural modes, expanded by
+residual inverse iteration (nonlinear Rayleigh-Ritz).
+
+At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted, and the
+natural modes already span them to a good approximation: the reduced problem on the followed
+modes predicts them (:class:`.direct.ModalPredictor`).  So the roots are sought in a basis
+``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
+the EXTRA_MODES beyond -- and the roots converged at the last K solved, and grows:
+
+.. math::  V^H T(\lambda) V\, y = 0,\qquad x = V y,\qquad
+           V \leftarrow \operatorname{orth}\,[\,V,\; w\,]
+
+for the roots not yet converged (Galerkin projection of the quadratic problem: a p x p
+problem, solved densely; with the expansion, the nonlinear Arnoldi method of Voss, BIT 44,
+2004).  The first expansion is residual inverse iteration (Neumaier, SIAM J. Numer. Anal. 22,
+1985), ``w = T(s_g)^{-1} T(\lambda) x`` with one sparse LU per group of CLUSTER branches at the
+group's predicted shift: for the stiff components of the eigenvector's error ``e`` (the axial,
+shear and local motions the modes leave out) ``T(s)^{-1} T(\lambda) e \approx e``, so this is the
+modes' static correction.  The further ones are inverse iteration at the current Ritz values,
+``w = T(\theta)^{-1} T'(\theta) x`` (Newton's direction; one LU per root, or per cluster of roots
+within SHARED of each other): convergence is then fast, two to four expansions from the modes
+to round-off on the test models, where a fixed shift converged linearly at about 1/30 per
+expansion.  Cost per K: a few dozen sparse LUs of a banded matrix, sparse products with
+``n x q`` blocks, dense ``n x p`` products and a ``2p x 2p`` eigen-solve -- close to linear in
+n, with no Arnoldi restarts.
+
+The p x p problem is well scaled where it matters -- the basis is the smooth motions of the
+modes and their corrections -- and is solved by the companion matrix like the multi-mode
+problem.  (Solving it reversed about a shift in the band was tried: no more accurate.)  The
+attainable accuracy is that of the model: round-off in the stiff ``K_s`` limits every
+solver's low roots to about ``eps kappa``, 1e-9 to 1e-8 relative on the finer test meshes,
+where Newton's method from the dense and the projected roots stops that far apart.
+
+A Galerkin pair has ``x^H T(lambda) x = 0`` (to the round-off of the p x p solve), so the
+error estimate of :mod:`.sparse` (the first-order correction ``x^H r / x^H T' x``) reads about
+zero on it.  The estimate is taken instead on the vector after one more residual inverse
+iteration, ``x' = x - T(s)^{-1} r`` (the correction the residual still calls for), and never
+below how far the root moved in the last expansion.
+
+Nothing guarantees that the basis catches a root the modes do not resemble; but the roots
+wanted are, by definition (:func:`.eigen.select_continuing`), those that continue the
+natural modes, each is verified (backward error of Eq. 14), and a K where the iteration does
+not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Arnoldi
+(:func:`.sparse.shift_invert`), the complete search near each group.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .eigen import companion_roots
+from .sparse import RESIDUAL_TOLERANCE, factorize
+
+#: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
+#: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
+#: alone does not make an accurate eigenvalue: it is relative to ||K_s||.)  Expansions
+#: converge linearly at a rate of about 1/30, so the eigenvalue is then good to ~1e-10.
+PROJECTED_STEP = 1e-9
+#: Expansions before the K is left to shift-invert Arnoldi.
+PROJECTED_ITERATIONS = 10
+#: A root whose step is more than this fraction of its previous one has stagnated.
+STAGNATION = 0.5
+#: Roots this close (relative) share one factorization in an expansion.
+SHARED = 1e-3
+#: A new direction is dropped when orthogonalization leaves less than this of its norm.
+DEPENDENT = 1e-10
+
+
+def _adjoint_times(V, W):
+    """``V^H W`` as ``conj(V^T conj(W))``: conjugates the small factors, never the n x p basis."""
+    return np.conj(V.T @ np.conj(W))
+
+
+class Projection:
+    r"""``V^H T(lambda) V`` on a growing orthonormal basis V, kept up to date.
+
+    ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
+    backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
+    ``(Mt V, C V, K_s V)``.  The products are kept (n x p each, in buffers that grow by half
+    when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
+    by q columns costs three sparse products with an n x q block and the new rows and columns
+    of the three reduced matrices.
+    """
+
+    def __init__(self, mats, norms, basis, products):
+        self.mats, self.norms = [m.tocsr() for m in mats], norms
+        n, p = basis.shape
+        self._size = p
+        self._buffers = [np.empty((n, 2 * p), dtype=complex) for _ in range(4)]
+        for buffer, values in zip(self._buffers, (basis,) + tuple(products)):
+            buffer[:, :p] = values
+        self.reduced = [_adjoint_times(self.V, product) for product in self.products]
+
+    @property
+    def size(self) -> int:
+        return self._size
+
+    @property
+    def V(self):
+        return self._buffers[0][:, : self._size]
+
+    @property
+    def products(self):
+        return [buffer[:, : self._size] for buffer in self._buffers[1:]]
+
+    def _append(self, blocks):
+        n, capacity = self._buffers[0].shape
+        p, q = self._size, blocks[0].shape[1]
+        if p + q > capacity:
+            grown = max(p + q, capacity + capacity // 2)
+            for i, buffer in enumerate(self._buffers):
+                self._buffers[i] = np.empty((n, grown), dtype=complex)
+                self._buffers[i][:, :p] = buffer[:, :p]
+        for buffer, block in zip(self._buffers, blocks):
+            buffer[:, p:p + q] = block
+        self._size = p + q
+
+    def expand(self, W) -> int:
+        """Orthonormalize W against V (classical Gram-Schmidt twice, then QR) and append what is
+        independent; returns the number of columns added."""
+        n = self.V.shape[0]
+        W = np.array(W, dtype=complex)
+        norms = np.linalg.norm(W, axis=0)
+        W = W[:, norms > 0] / norms[norms > 0]
+        if W.shape[1] == 0 or self.size >= n:
+            return 0
+        for _ in range(2):
+            W -= self.V @ _adjoint_times(self.V, W)
+        Q, R = np.linalg.qr(W)
+        keep = np.abs(np.diag(R)) > DEPENDENT
+        Q = Q[:, keep][:, : n - self.size]
+        if Q.shape[1] == 0:
+            return 0
+        Q -= self.V @ _adjoint_times(self.V, Q)  # the QR of a nearly orthogonal block: once more
+        Q /= np.linalg.norm(Q, axis=0)
+        new = [m @ Q for m in self.mats]
+        for i in range(3):
+            top = _adjoint_times(self.V, new[i])
+            left = _adjoint_times(Q, self.products[i])
+            corner = _adjoint_times(Q, new[i])
+            self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
+        self._append([Q] + new)
+        return Q.shape[1]
+
+    def roots(self):
+        """All 2p Ritz values and their coordinate vectors (p, 2p), unit columns: the companion
+        solve of the p x p problem (:func:`.eigen.companion_roots`)."""
+        mt, c, ks = self.reduced
+        lam, y = companion_roots(mt[None], c, ks)
+        return lam[0], y[0]
+
+    def derivatives(self, lam, y):
+        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides."""
+        mtv, cv, _ = self.products
+        return (mtv @ y) * (2 * lam) + cv @ y
+
+    def residuals(self, lam, y):
+        """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
+        mtv, cv, kv = self.products
+        return self.V @ y, (mtv @ y) * lam**2 + (cv @ y) * lam + kv @ y
+
+
+def band_shift(lam) -> complex:
+    """The shift for a group of roots: their mean damping, the middle of their frequency band."""
+    lam = np.asarray(lam)
+    return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
+
+
+class ShiftedSolves:
+    """``T(s)^{-1} B`` at one K, with one sparse LU per shift, factored when first needed."""
+
+    def __init__(self, pencil, mass_values):
+        self.pencil, self.mass_values = pencil, mass_values
+        self._lu = {}
+
+    def __call__(self, shift: complex, B):
+        if shift not in self._lu:
+            lu = factorize(self.pencil.T(shift, self.mass_values))
+            if lu is None:  # the shift is an eigenvalue: move it off
+                lu = factorize(self.pencil.T(shift * (1 + 1e-7), self.mass_values))
+            self._lu[shift] = lu
+        lu = self._lu[shift]
+        return None if lu is None else lu.solve(np.asarray(B, dtype=complex))
+
+    @property
+    def factorizations(self) -> int:
+        return len(self._lu)
+
+
+def backward_errors(norms, lam, X, R) -> np.ndarray:
+    """:func:`.sparse.backward_error` from residuals already formed."""
+    scale = (np.abs(lam) ** 2 * norms[0] + np.abs(lam) * norms[1] + norms[2]) * np.linalg.norm(X, axis=0)
+    return np.linalg.norm(R, axis=0) / scale
+
+
+def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
+    """The followed roots at one K by nonlinear Rayleigh-Ritz, or None when it does not converge.
+
+    ``groups`` lists the branch indices of each group; each expansion solves with ``T(s_g)`` at
+    the group's shift (:func:`band_shift`) of its current unconverged Ritz values (``solves(s, B)``
+    factors it), so that the shift follows the roots as they move from the predictions.
+    ``predicted_coordinates`` (p0, n_b) the
+    predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
+    candidates to predictions (:func:`.eigen.select_continuing`).  A root has converged when
+    its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
+    PROJECTED_STEP in the last expansion, or stagnated there.  Returns ``(lam (n_b,), X (n, n_b),
+    R (n, n_b), shifts (one per group), expansions, moved (n_b,))``, ``moved`` how far each
+    root moved in the last expansion: a bound on its error when the convergence is fast, the
+    attainable accuracy when it stagnated.
+    """
+    previous = None
+    n_b = len(lam_predicted)
+    previous_step = np.full(n_b, np.inf)
+    shifts = [band_shift(lam_predicted[members]) for members in groups]
+    for iteration in range(PROJECTED_ITERATIONS + 1):
+        lam_all, Y = projection.roots()
+        if lam_all.size < n_b:
+            return None
+        coordinates = np.zeros((projection.size, n_b), dtype=complex)
+        coordinates[: predicted_coordinates.shape[0]] = predicted_coordinates
+        pick = select(lam_all, Y, lam_predicted, coordinates)
+        lam, y = lam_all[pick], Y[:, pick]
+        X, R = projection.residuals(lam, y)
+        eta = backward_errors(projection.norms, lam, X, R)
+        # how far each root moved: to the nearest previous one, since within a cluster of nearly
+        # equal roots the matching may permute them from one expansion to the next
+        step = (np.full(n_b, np.inf) if previous is None
+                else np.abs(lam[:, None] - previous[None, :]).min(axis=1) / np.abs(lam))
+        # converged: satisfies Eq. (14) and stopped moving, or moves no less than in the last
+        # expansion (stagnation at the attainable accuracy: a cluster of nearly equal roots of a
+        # non-normal problem is sensitive to round-off far beyond PROJECTED_STEP)
+        settled = (step < PROJECTED_STEP) | (step > STAGNATION * previous_step)
+        pending = ~((eta < RESIDUAL_TOLERANCE) & settled)
+        previous_step = step
+        if not pending.any():
+            return lam, X, R, shifts, iteration, step * np.abs(lam)
+        if iteration == PROJECTED_ITERATIONS:
+            return None
+        blocks = []
+        if iteration == 0:
+            # the static correction: residual inverse iteration at the groups' shifts
+            for g, members in enumerate(groups):
+                solved = solves(shifts[g], R[:, members])
+                if solved is None:
+                    return None
+                blocks.append(solved)
+        else:
+            # inverse iteration at the current Ritz values (shared within a tight cluster)
+            D = projection.derivatives(lam, y)
+            for todo in _clusters(lam, np.flatnonzero(pending)):
+                solved = solves(band_shift(lam[todo]), D[:, todo])
+                if solved is None:
+                    return None
+                blocks.append(solved)
+        if projection.expand(np.hstack(blocks)) == 0:
+            # the basis cannot grow (it spans the whole space): the Ritz pairs are the roots
+            return (lam, X, R, shifts, iteration, step * np.abs(lam)) if np.all(eta < RESIDUAL_TOLERANCE) else None
+        previous = lam
+    return None
+
+
+def _clusters(lam, indices):
+    """The indices in runs of roots within SHARED (relative) of their neighbour in frequency."""
+    order = indices[np.argsort(lam[indices].imag)]
+    runs, run = [], [order[0]]
+    for b in order[1:]:
+        if abs(lam[b] - lam[run[-1]]) <= SHARED * abs(lam[b]):
+            run.append(b)
+        else:
+            runs.append(run)
+            run = [b]
+    return runs + [run]
+
+
+def corrected_vectors(solves, groups, shifts, X, R):
+    """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken."""
+    out = np.array(X, dtype=complex)
+    for g, members in enumerate(groups):
+        solved = solves(shifts[g], R[:, members])
+        if solved is not None:
+            out[:, members] -= solved
+    return out

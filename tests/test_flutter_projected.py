@@ -1,0 +1,95 @@
+"""The sparse solver's fast path (nonlinear Rayleigh-Ritz from the natural modes).
+
+References are computed here: every root of the dense companion matrix of the same model (the
+dense solver), polished by Newton's method, the shift-invert Arnoldi path of the same solver (the complete search near each
+group of branches, forced by allowing no expansion), and the defining equation T(lambda) x = 0.
+"""
+
+import numpy as np
+import pytest
+
+from flutterlab.derivatives import FlutterDerivatives
+from flutterlab.fem import Deck, Model
+from flutterlab.flutter import direct, projected
+from flutterlab.flutter.direct import direct_problem
+from flutterlab.flutter.eigen import newton_eigenpair
+from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error
+
+from test_flutter_direct import SECTION, cantilever
+
+GRID = np.geomspace(0.15, 5.0, 6)
+
+
+def viaduct(n_spans, per_span=10):
+    """The airfoil deck continuous over ``n_spans`` spans of 200 m on piers that hold it
+    vertically, laterally and in torsion: its span torsion modes are exactly degenerate."""
+    deck = Deck(40.0, FlutterDerivatives.theodorsen(), wind=(0.0, 1.0, 0.0))
+    model = Model()
+    nodes = [model.add_node(x, 0.0, 0.0) for x in np.linspace(0.0, 200.0 * n_spans, n_spans * per_span + 1)]
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        model.add_beam(a, b, SECTION, up=(0.0, 0.0, 1.0), deck=deck)
+    for i in range(0, len(nodes), per_span):
+        model.fix(nodes[i], "uy uz rx")
+    model.fix(nodes[0], "ux")
+    return model
+
+
+def _relative_gap(sparse, dense):
+    return np.abs(sparse.lam - dense.lam) / np.abs(dense.lam)
+
+
+@pytest.mark.parametrize("model, damping", [(cantilever(30), 0.005), (viaduct(3), 0.0)],
+                         ids=["cantilever", "degenerate viaduct"])
+def test_projected_roots_are_the_dense_roots(model, damping):
+    sparse = direct_problem(model, damping=damping, solver="sparse")[0]
+    dense = direct_problem(model, damping=damping, solver="dense")[0]
+    found, roots = sparse.solve(GRID), dense.solve(GRID)
+    assert sparse.counts["arpack"] == 0 and sparse.counts["projected"] == len(GRID)
+    for j, K in enumerate(GRID):
+        mats, norms = sparse.pencil.coefficients(K)
+        assert np.all(backward_error(mats, norms, found.lam[j], found.vectors[j]) < RESIDUAL_TOLERANCE)
+        # the reference: each dense root polished by Newton (the companion matrix's own roots
+        # are off by up to 1e-8 on the cantilever: its norm is that of M^-1 K_s)
+        reference = np.array([newton_eigenpair(*mats, roots.lam[j, b], roots.vectors[j, :, b])[0]
+                              for b in range(roots.lam.shape[1])])
+        assert np.max(np.abs(found.lam[j] - reference) / np.abs(reference)) < 1e-9
+
+
+def test_projected_and_arpack_paths_find_the_same_roots(monkeypatch):
+    model = cantilever(30)
+    fast = direct_problem(model, damping=0.005, solver="sparse")[0]
+    roots = fast.solve(GRID)
+    monkeypatch.setattr(projected, "PROJECTED_ITERATIONS", 0)  # every K falls back to Arnoldi
+    complete = direct_problem(model, damping=0.005, solver="sparse")[0]
+    reference = complete.solve(GRID)
+    assert complete.counts["projected"] == 0 and complete.counts["arpack"] == len(GRID)
+    assert _relative_gap(roots, reference).max() < 1e-8
+
+
+def test_the_flutter_onset_of_a_degenerate_deck_is_the_dense_one():
+    """Three identical spans: three torsion modes at one frequency, which the matching may
+    permute from one expansion to the next; the projected solve must neither stall nor
+    fall back to Arnoldi, and the onset is the dense solver's."""
+    model = viaduct(3)
+    K = np.geomspace(0.5, 1.2, 6)
+    dense = direct(model, damping=0.005, K=K, solver="dense").critical
+    sparse = direct(model, damping=0.005, K=K, solver="sparse")
+    assert sparse.problem.counts["arpack"] == 0
+    assert sparse.critical.U == pytest.approx(dense.U, rel=1e-8)
+    assert sparse.critical.omega == pytest.approx(dense.omega, rel=1e-8)
+
+
+def test_the_basis_grows_only_by_independent_directions():
+    model = cantilever(8)  # 48 DOFs: the 40 natural modes and 8 more span everything
+    problem = direct_problem(model, damping=0.005, solver="sparse")[0]
+    mats, norms = problem.pencil.coefficients(0.7)
+    projection = projected.Projection(mats, norms, problem._basis, (mats[0] @ problem._basis,) + problem._basis_products)
+    rng = np.random.default_rng(1)
+    assert projection.expand(problem._basis[:, :5]) == 0  # already in the basis
+    added = projection.expand(rng.standard_normal((problem.n, 20)))
+    assert added == problem.n - problem._basis.shape[1] == projection.size - 40
+    np.testing.assert_allclose(projection.V.conj().T @ projection.V, np.eye(problem.n), atol=1e-12)
+    assert projection.expand(rng.standard_normal((problem.n, 3))) == 0
+    # the kept products are the matrices times the basis
+    for matrix, product in zip(mats, projection.products):
+        np.testing.assert_allclose(product, matrix @ projection.V, atol=1e-9 * abs(product).max())
