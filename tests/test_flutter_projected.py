@@ -11,7 +11,7 @@ import pytest
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.fem import Deck, Model
 from flutterlab.flutter import direct, projected
-from flutterlab.flutter.direct import direct_problem
+from flutterlab.flutter.direct import ACCURACY, direct_problem
 from flutterlab.flutter.eigen import newton_eigenpair
 from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error
 
@@ -52,7 +52,12 @@ def test_projected_roots_are_the_dense_roots(model, damping):
         # are off by up to 1e-8 on the cantilever: its norm is that of M^-1 K_s)
         reference = np.array([newton_eigenpair(*mats, roots.lam[j, b], roots.vectors[j, :, b])[0]
                               for b in range(roots.lam.shape[1])])
-        assert np.max(np.abs(found.lam[j] - reference) / np.abs(reference)) < 1e-9
+        # as sets: which of three equal torsion roots is "branch b" is a matter of labelling
+        gaps = np.abs(found.lam[j][:, None] - reference[None, :])
+        nearest = gaps.argmin(axis=1)
+        distance = gaps.min(axis=1)
+        # every grid root is as accurate as the solver promises (ACCURACY)
+        assert np.all(distance < ACCURACY * np.abs(reference[nearest]))
 
 
 def test_projected_and_arpack_paths_find_the_same_roots(monkeypatch):

@@ -157,7 +157,7 @@ class DirectProblem:
             self._basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
             self._basis_products = (damping @ self._basis, self.stiffness @ self._basis)
             self._followed_coordinates = self._basis.T @ followed
-            self._previous = None
+            self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, self.stiffness))
         if solver == "dense":
             self.mass, self.damping, self.stiffness = asm.M.toarray(), damping.toarray(), asm.K.toarray()
             n = self.n
@@ -217,15 +217,13 @@ class DirectProblem:
         mats, norms = self.pencil.coefficients(K)
         groups = _groups(lam_p)
         solves = projected.ShiftedSolves(self.pencil, mt_values)
-        projection = projected.Projection(mats, norms, self._basis, (mats[0] @ self._basis,) + self._basis_products)
-        if self._previous is not None:
-            # warm start: the roots converged at the last K solved continue into this one
-            projection.expand(self._previous)
+        projection = projected.Projection(mats, norms, self._basis, (mats[0] @ self._basis,) + self._basis_products,
+                                          self._hermitian)
         coordinates = self._followed_coordinates @ y_p
         coordinates /= np.linalg.norm(coordinates, axis=0)
         try:
             found = projected.projected_roots(projection, solves, groups, coordinates, lam_p, select_continuing)
-        except ModelError:  # the reduced problem singular at its shift
+        except ModelError:  # the reduced mass singular: let Arnoldi solve this K
             found = None
         if found is None:
             return None
@@ -234,7 +232,6 @@ class DirectProblem:
         self.counts["factorizations"] += solves.factorizations
         error = np.maximum(error_estimate(mats, lam, projected.corrected_vectors(solves, groups, shifts, X, R)), moved)
         lam, X, error = _checked(mats, norms, lam, X, K, error)
-        self._previous = X
         return lam, X.astype(self.vector_dtype), error
 
     def _solve_dense(self, K, lam_p, shapes_p):
@@ -288,6 +285,12 @@ class DirectProblem:
         if abs(1j * self._natural_top - centre) < radius:
             count += EXTRA_ROOTS  # the disk reaches beyond the modes computed
         return count
+
+
+def _is_symmetric(matrix) -> bool:
+    """A real sparse matrix equal to its transpose to round-off."""
+    difference = abs(matrix - matrix.T)
+    return difference.nnz == 0 or difference.max() <= 1e-13 * abs(matrix).max()
 
 
 def _groups(lam_p, size=CLUSTER):

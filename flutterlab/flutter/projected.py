@@ -5,7 +5,7 @@ At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted,
 natural modes already span them to a good approximation: the reduced problem on the followed
 modes predicts them (:class:`.direct.ModalPredictor`).  So the roots are sought in a basis
 ``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
-the EXTRA_MODES beyond -- and the roots converged at the last K solved, and grows:
+the EXTRA_MODES beyond -- and grows:
 
 .. math::  V^H T(\lambda) V\, y = 0,\qquad x = V y,\qquad
            V \leftarrow \operatorname{orth}\,[\,V,\; w\,]
@@ -60,6 +60,8 @@ PROJECTED_STEP = 1e-9
 PROJECTED_ITERATIONS = 10
 #: A root whose step is more than this fraction of its previous one has stagnated.
 STAGNATION = 0.5
+#: ... and its error is taken as this many of its last steps.
+STAGNANT_ERROR = 10.0
 #: Roots this close (relative) share one factorization in an expansion.
 SHARED = 1e-3
 #: A new direction is dropped when orthogonalization leaves less than this of its norm.
@@ -76,14 +78,14 @@ class Projection:
 
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
-    ``(Mt V, C V, K_s V)``.  The products are kept (n x p each, in buffers that grow by half
+    ``(Mt V, C V, K_s V)``; ``hermitian`` says which of the three are.  The products are kept (n x p each, in buffers that grow by half
     when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
     by q columns costs three sparse products with an n x q block and the new rows and columns
     of the three reduced matrices.
     """
 
-    def __init__(self, mats, norms, basis, products):
-        self.mats, self.norms = [m.tocsr() for m in mats], norms
+    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False)):
+        self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
         self._size = p
         self._buffers = [np.empty((n, 2 * p), dtype=complex) for _ in range(4)]
@@ -131,12 +133,12 @@ class Projection:
         Q = Q[:, keep][:, : n - self.size]
         if Q.shape[1] == 0:
             return 0
-        Q -= self.V @ _adjoint_times(self.V, Q)  # the QR of a nearly orthogonal block: once more
-        Q /= np.linalg.norm(Q, axis=0)
         new = [m @ Q for m in self.mats]
         for i in range(3):
             top = _adjoint_times(self.V, new[i])
-            left = _adjoint_times(Q, self.products[i])
+            # a Hermitian matrix (C and K_s are real symmetric; Mt = M + A_ae is not) saves a
+            # product: Q^H C V = (V^H C Q)^H
+            left = top.conj().T if self.hermitian[i] else _adjoint_times(Q, self.products[i])
             corner = _adjoint_times(Q, new[i])
             self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
         self._append([Q] + new)
@@ -167,24 +169,32 @@ def band_shift(lam) -> complex:
 
 
 class ShiftedSolves:
-    """``T(s)^{-1} B`` at one K, with one sparse LU per shift, factored when first needed."""
+    """``T(s)^{-1} B`` at one K, with one sparse LU per shift.
+
+    The groups' shifts are kept (``keep=True``: the error estimate solves with them again);
+    an LU at a Ritz value serves one expansion and is freed (a 24,000-DOF model's LU holds
+    tens of MB, and an expansion takes a few dozen)."""
 
     def __init__(self, pencil, mass_values):
         self.pencil, self.mass_values = pencil, mass_values
-        self._lu = {}
+        self._kept = {}
+        self.factorizations = 0
 
-    def __call__(self, shift: complex, B):
-        if shift not in self._lu:
-            lu = factorize(self.pencil.T(shift, self.mass_values))
-            if lu is None:  # the shift is an eigenvalue: move it off
-                lu = factorize(self.pencil.T(shift * (1 + 1e-7), self.mass_values))
-            self._lu[shift] = lu
-        lu = self._lu[shift]
+    def _factor(self, shift):
+        self.factorizations += 1
+        lu = factorize(self.pencil.T(shift, self.mass_values))
+        if lu is None:  # the shift is an eigenvalue: move it off
+            lu = factorize(self.pencil.T(shift * (1 + 1e-7), self.mass_values))
+        return lu
+
+    def __call__(self, shift: complex, B, keep: bool = False):
+        if shift in self._kept:
+            lu = self._kept[shift]
+        else:
+            lu = self._factor(shift)
+            if keep:
+                self._kept[shift] = lu
         return None if lu is None else lu.solve(np.asarray(B, dtype=complex))
-
-    @property
-    def factorizations(self) -> int:
-        return len(self._lu)
 
 
 def backward_errors(norms, lam, X, R) -> np.ndarray:
@@ -196,17 +206,17 @@ def backward_errors(norms, lam, X, R) -> np.ndarray:
 def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
     """The followed roots at one K by nonlinear Rayleigh-Ritz, or None when it does not converge.
 
-    ``groups`` lists the branch indices of each group; each expansion solves with ``T(s_g)`` at
-    the group's shift (:func:`band_shift`) of its current unconverged Ritz values (``solves(s, B)``
-    factors it), so that the shift follows the roots as they move from the predictions.
+    ``groups`` lists the branch indices of each group of CLUSTER: the first expansion solves
+    with ``T(s_g)`` at each group's predicted shift (:func:`band_shift`), the further ones at
+    the current Ritz values of the roots not converged (``solves(s, B)`` factors it).
     ``predicted_coordinates`` (p0, n_b) the
     predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
     candidates to predictions (:func:`.eigen.select_continuing`).  A root has converged when
     its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
     PROJECTED_STEP in the last expansion, or stagnated there.  Returns ``(lam (n_b,), X (n, n_b),
     R (n, n_b), shifts (one per group), expansions, moved (n_b,))``, ``moved`` how far each
-    root moved in the last expansion: a bound on its error when the convergence is fast, the
-    attainable accuracy when it stagnated.
+    root moved in the last expansion (STAGNANT_ERROR times that where it stagnated): a bound
+    on its error.
     """
     previous = None
     n_b = len(lam_predicted)
@@ -229,18 +239,21 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # converged: satisfies Eq. (14) and stopped moving, or moves no less than in the last
         # expansion (stagnation at the attainable accuracy: a cluster of nearly equal roots of a
         # non-normal problem is sensitive to round-off far beyond PROJECTED_STEP)
-        settled = (step < PROJECTED_STEP) | (step > STAGNATION * previous_step)
-        pending = ~((eta < RESIDUAL_TOLERANCE) & settled)
+        stagnant = step > STAGNATION * previous_step
+        pending = ~((eta < RESIDUAL_TOLERANCE) & ((step < PROJECTED_STEP) | stagnant))
+        # a stagnant root's error may be several of its steps (a slow linear rate): say so,
+        # and the caller polishes it by Newton when that exceeds the accuracy wanted
+        moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
         if not pending.any():
-            return lam, X, R, shifts, iteration, step * np.abs(lam)
+            return lam, X, R, shifts, iteration, moved
         if iteration == PROJECTED_ITERATIONS:
             return None
         blocks = []
         if iteration == 0:
             # the static correction: residual inverse iteration at the groups' shifts
             for g, members in enumerate(groups):
-                solved = solves(shifts[g], R[:, members])
+                solved = solves(shifts[g], R[:, members], keep=True)
                 if solved is None:
                     return None
                 blocks.append(solved)
@@ -254,7 +267,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
                 blocks.append(solved)
         if projection.expand(np.hstack(blocks)) == 0:
             # the basis cannot grow (it spans the whole space): the Ritz pairs are the roots
-            return (lam, X, R, shifts, iteration, step * np.abs(lam)) if np.all(eta < RESIDUAL_TOLERANCE) else None
+            return (lam, X, R, shifts, iteration, moved) if np.all(eta < RESIDUAL_TOLERANCE) else None
         previous = lam
     return None
 
@@ -276,7 +289,7 @@ def corrected_vectors(solves, groups, shifts, X, R):
     """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken."""
     out = np.array(X, dtype=complex)
     for g, members in enumerate(groups):
-        solved = solves(shifts[g], R[:, members])
+        solved = solves(shifts[g], R[:, members], keep=True)
         if solved is not None:
             out[:, members] -= solved
     return out
