@@ -157,6 +157,7 @@ class DirectProblem:
             self._basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
             self._basis_products = (damping @ self._basis, self.stiffness @ self._basis)
             self._followed_coordinates = self._basis.T @ followed
+            self._previous = None
             self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, self.stiffness))
         if solver == "dense":
             self.mass, self.damping, self.stiffness = asm.M.toarray(), damping.toarray(), asm.K.toarray()
@@ -219,6 +220,8 @@ class DirectProblem:
         solves = projected.ShiftedSolves(self.pencil, mt_values)
         projection = projected.Projection(mats, norms, self._basis, (mats[0] @ self._basis,) + self._basis_products,
                                           self._hermitian)
+        if self._previous is not None:
+            projection.expand(self._previous)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p
         coordinates /= np.linalg.norm(coordinates, axis=0)
         try:
@@ -232,6 +235,7 @@ class DirectProblem:
         self.counts["factorizations"] += solves.factorizations
         error = np.maximum(error_estimate(mats, lam, projected.corrected_vectors(solves, groups, shifts, X, R)), moved)
         lam, X, error = _checked(mats, norms, lam, X, K, error)
+        self._previous = X
         return lam, X.astype(self.vector_dtype), error
 
     def _solve_dense(self, K, lam_p, shapes_p):

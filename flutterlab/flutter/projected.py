@@ -5,7 +5,9 @@ At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted,
 natural modes already span them to a good approximation: the reduced problem on the followed
 modes predicts them (:class:`.direct.ModalPredictor`).  So the roots are sought in a basis
 ``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
-the EXTRA_MODES beyond -- and grows:
+the EXTRA_MODES beyond -- with the roots converged at the last K solved (a warm start that
+saves about a third of the factorizations; a root then depends on what was solved before only
+within its accuracy), and grows:
 
 .. math::  V^H T(\lambda) V\, y = 0,\qquad x = V y,\qquad
            V \leftarrow \operatorname{orth}\,[\,V,\; w\,]
@@ -63,7 +65,7 @@ STAGNATION = 0.5
 #: ... and its error is taken as this many of its last steps.
 STAGNANT_ERROR = 10.0
 #: Roots this close (relative) share one factorization in an expansion.
-SHARED = 1e-3
+SHARED = 1e-2
 #: A new direction is dropped when orthogonalization leaves less than this of its norm.
 DEPENDENT = 1e-10
 
