@@ -20,6 +20,14 @@ from test_flutter_direct import SECTION, cantilever
 GRID = np.geomspace(0.15, 5.0, 6)
 
 
+@pytest.fixture(autouse=True)
+def project_small_models(monkeypatch):
+    """The fast path serves models from PROJECTED_DOF up; these small ones are solved its way too."""
+    import sys
+
+    monkeypatch.setattr(sys.modules["flutterlab.flutter.direct"], "PROJECTED_DOF", 0)
+
+
 def viaduct(n_spans, per_span=10):
     """The airfoil deck continuous over ``n_spans`` spans of 200 m on piers that hold it
     vertically, laterally and in torsion: its span torsion modes are exactly degenerate."""

@@ -15,9 +15,9 @@ between them get slightly less, modes outside slightly more), or the two pairs
 At each K the roots that continue the followed natural modes are found, matched by
 frequency and shape to the reduced problem on those modes (:class:`ModalPredictor`):
 densely (every root of the companion matrix; models below AUTO_SPARSE_DOF DOFs, and the
-reference) or sparsely (Eq. 14 projected on the natural modes and expanded by inverse
-iteration until its roots converge, :mod:`.projected`; where that fails, shift-invert Arnoldi
-with one sparse LU per K and shift, :mod:`.sparse`).
+reference) or sparsely (from PROJECTED_DOF DOFs, Eq. 14 projected on the natural modes and
+expanded by inverse iteration until its roots converge, :mod:`.projected`; below, and where
+that fails, shift-invert Arnoldi with one sparse LU per K and shift, :mod:`.sparse`).
 The K loop does not depend on how it is solved.
 """
 
@@ -43,6 +43,10 @@ NAMING_MODES = 30
 STACK_ELEMENTS = 4_000_000
 #: solver="auto" solves densely below this many DOFs (the dense companion solve costs (2n)^3 per K).
 AUTO_SPARSE_DOF = 200
+#: The sparse solver projects (:mod:`.projected`) from this many DOFs; below, the projected basis
+#: (about 150 vectors) is no longer small against n, and shift-invert Arnoldi is faster
+#: (measured: 0.06 against 0.14 s per K at 244 DOFs, even at about 1,000).
+PROJECTED_DOF = 1_000
 #: Models this large show a progress bar over the K sweep (on a terminal).
 PROGRESS_DOF = 2_000
 #: Above this many DOFs the stored eigenvectors (tracking, starting guesses) are single precision.
@@ -196,8 +200,8 @@ class DirectProblem:
             return self._solve_dense(K, lam_p, self._predicted_shapes(y_p))
         parts = []
         for j, k in enumerate(K):
-            found = self._solve_projected(k, lam_p[j], y_p[j])
-            if found is None:
+            found = self._solve_projected(k, lam_p[j], y_p[j]) if self.n >= PROJECTED_DOF else None
+            if found is None:  # a small model, or the projection did not converge
                 self.counts["arpack"] += 1
                 found = self._solve_sparse(k, lam_p[j], self._predicted_shapes(y_p[j:j + 1])[0])
             else:
