@@ -148,6 +148,7 @@ def one(kind: str, size: int, solver: str, grid=None) -> dict:
         "K_f": None if c is None else c.K,
         "unstable": sorted(set(onsets.loc[onsets["kind"] == "onset", "mode"])),
         "message": result.message,
+        "paths": result.problem.counts,
     }
 
 

@@ -219,7 +219,7 @@ class DirectProblem:
         """The followed roots by nonlinear Rayleigh-Ritz from the natural modes (:mod:`.projected`),
         or None when it does not converge (then shift-invert Arnoldi solves this K)."""
         mt_values = self.pencil.mass_values(K)
-        mats, norms = self.pencil.coefficients(K)
+        mats, norms = self.pencil.coefficients(K, mt_values)
         groups = _groups(lam_p)
         solves = projected.ShiftedSolves(self.pencil, mt_values)
         projection = projected.Projection(mats, norms, self._basis, (mats[0] @ self._basis,) + self._basis_products,
@@ -475,11 +475,11 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     exceeds OVERDAMPED_RATIO are not followed.
 
     ``solver``: "dense" (every root of the 2n x 2n companion matrix; the reference, for
-    small models), "sparse" (nonlinear Rayleigh-Ritz from the natural modes, :mod:`.projected`,
-    with shift-invert Arnoldi, :mod:`.sparse`, where it does not converge) or "auto" (dense
-    below AUTO_SPARSE_DOF DOFs).  ``result.problem.counts`` says how many K each path solved.  ``damping``: one ratio (Rayleigh through
-    modes 1 and ``n_modes_for_damping``) or ``((omega_1, xi_1), (omega_2, xi_2))``; a ratio
-    above 0.2 is refused as a likely percentage (write a real one as ``"50%"``).  ``K``: the
+    small models), "sparse" (from PROJECTED_DOF DOFs nonlinear Rayleigh-Ritz from the natural
+    modes, :mod:`.projected`; below, and where it does not converge, shift-invert Arnoldi,
+    :mod:`.sparse`) or "auto" (dense below AUTO_SPARSE_DOF DOFs); ``result.problem.counts``
+    says how many K each path solved.  ``damping``: one ratio (Rayleigh through modes 1 and
+    ``n_modes_for_damping``) or ``((omega_1, xi_1), (omega_2, xi_2))``; a ratio above 0.2 is refused as a likely percentage (write a real one as ``"50%"``).  ``K``: the
     grid of reduced frequencies on the first deck's width (default: as :func:`multimode`).
     The branches are named after the natural mode that dominates them at the lowest wind
     speed; the participation table projects the critical eigenvector onto the natural modes.

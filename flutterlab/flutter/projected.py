@@ -51,7 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from .eigen import companion_roots
-from .sparse import RESIDUAL_TOLERANCE, factorize
+from .sparse import RESIDUAL_TOLERANCE, backward_error, factorize
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
 #: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
@@ -80,8 +80,8 @@ class Projection:
 
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
-    ``(Mt V, C V, K_s V)``; ``hermitian`` says which of the three are.  The products are kept (n x p each, in buffers that grow by half
-    when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
+    ``(Mt V, C V, K_s V)``; ``hermitian`` says which of the three are.  The products are kept
+    (n x p each, in buffers that grow by half when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
     by q columns costs three sparse products with an n x q block and the new rows and columns
     of the three reduced matrices.
     """
@@ -199,12 +199,6 @@ class ShiftedSolves:
         return None if lu is None else lu.solve(np.asarray(B, dtype=complex))
 
 
-def backward_errors(norms, lam, X, R) -> np.ndarray:
-    """:func:`.sparse.backward_error` from residuals already formed."""
-    scale = (np.abs(lam) ** 2 * norms[0] + np.abs(lam) * norms[1] + norms[2]) * np.linalg.norm(X, axis=0)
-    return np.linalg.norm(R, axis=0) / scale
-
-
 def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
     """The followed roots at one K by nonlinear Rayleigh-Ritz, or None when it does not converge.
 
@@ -233,7 +227,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         pick = select(lam_all, Y, lam_predicted, coordinates)
         lam, y = lam_all[pick], Y[:, pick]
         X, R = projection.residuals(lam, y)
-        eta = backward_errors(projection.norms, lam, X, R)
+        eta = backward_error(projection.mats, projection.norms, lam, X, R)
         # how far each root moved: to the nearest previous one, since within a cluster of nearly
         # equal roots the matching may permute them from one expansion to the next
         step = (np.full(n_b, np.inf) if previous is None

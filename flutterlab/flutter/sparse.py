@@ -112,9 +112,10 @@ class SparsePencil:
         out[self._aero_pos] += self._aero.T @ w
         return out
 
-    def coefficients(self, K: float):
-        """``(Mt, C, K_s)`` at K as sparse csc matrices, and their Frobenius norms."""
-        mt = self.mass_values(K)
+    def coefficients(self, K: float, mass_values=None):
+        """``(Mt, C, K_s)`` at K as sparse csc matrices, and their Frobenius norms (``mass_values``:
+        those of ``Mt`` when the caller has them)."""
+        mt = self.mass_values(K) if mass_values is None else mass_values
         mats = (self.matrix(mt), self.matrix(self.C), self.matrix(self.Ks))
         return mats, (float(np.linalg.norm(mt)), self._norms["C"], self._norms["Ks"])
 
@@ -122,11 +123,13 @@ class SparsePencil:
         return self.matrix(lam * lam * mass_values + lam * self.C + self.Ks)
 
 
-def backward_error(mats, norms, lam, X) -> np.ndarray:
-    """Relative residual of each pair (lam[j], X[:, j]) of Eq. (14) (Frobenius coefficient norms)."""
-    mt, c, ks = mats
+def backward_error(mats, norms, lam, X, R=None) -> np.ndarray:
+    """Relative residual of each pair (lam[j], X[:, j]) of Eq. (14) (Frobenius coefficient norms);
+    ``R``: the residuals ``T(lam) X`` when the caller has formed them already."""
     lam = np.asarray(lam)
-    R = (mt @ X) * lam**2 + (c @ X) * lam + ks @ X
+    if R is None:
+        mt, c, ks = mats
+        R = (mt @ X) * lam**2 + (c @ X) * lam + ks @ X
     scale = (np.abs(lam) ** 2 * norms[0] + np.abs(lam) * norms[1] + norms[2]) * np.linalg.norm(X, axis=0)
     return np.linalg.norm(R, axis=0) / scale
 
