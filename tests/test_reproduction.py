@@ -7,6 +7,7 @@ nbval has executed them.  Run on its own without results it skips, unless
 
 import os
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -15,6 +16,9 @@ from flutterlab import examples, report
 #: The tables the notebooks reproduce: every table of data/paper/ but those that cannot be
 #: (Table 9: the asymmetric bridge's model is not published).
 EXPECTED_TABLES = examples.expected_tables()
+#: Percentage points: ten significant digits of two numbers near 100 recompute their difference to
+#: about 2e-7 points; 1e-5 is far below any printed difference (0.01 points) and above that.
+RECOMPUTED_DIFFERENCE = 1e-5
 
 
 def _load(name):
@@ -32,7 +36,10 @@ def test_every_number_is_within_its_tolerance(name):
     assert list(frame.columns) == report.COLUMNS
     assert len(frame) > 0
     recomputed = 100 * (frame["this_work"] - frame["paper"]) / frame["paper"]
-    pd.testing.assert_series_equal(recomputed, frame["difference_percent"], check_names=False, rtol=1e-6)
+    # the written difference is the one its two numbers make: the CSV holds 10 significant digits,
+    # so a difference recomputed from them is good to about 1e-7 percentage points, whatever its
+    # size (a relative test fails on a difference near zero: issue 19)
+    np.testing.assert_allclose(recomputed, frame["difference_percent"], rtol=0, atol=RECOMPUTED_DIFFERENCE)
     outside = frame[recomputed.abs() > frame["tolerance_percent"]]
     assert outside.empty, f"{name}: beyond tolerance:\n{outside.to_string()}"
 

@@ -238,7 +238,10 @@ class DirectProblem:
         self.counts["expansions"] += iterations
         self.counts["factorizations"] += solves.factorizations
         error = np.maximum(error_estimate(mats, lam, projected.corrected_vectors(solves, groups, shifts, X, R)), moved)
-        lam, X, error = _checked(mats, norms, lam, X, K, error)
+        try:
+            lam, X, error = _checked(mats, norms, lam, X, K, error)
+        except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
+            return None
         self._previous = X
         return lam, X.astype(self.vector_dtype), error
 

@@ -66,8 +66,15 @@ STAGNATION = 0.5
 STAGNANT_ERROR = 10.0
 #: Roots this close (relative) share one factorization in an expansion.
 SHARED = 1e-2
-#: A new direction is dropped when orthogonalization leaves less than this of its norm.
-DEPENDENT = 1e-10
+#: A new direction is dropped when orthogonalization leaves less than this of its norm.  What
+#: is left, a fraction r of the direction, is computed to a relative accuracy of about eps / r
+#: (the round-off of the products with V is eps of the whole): below r = sqrt(eps) it is more
+#: round-off than new content.  Such directions are not harmless: their round-off is rich in
+#: the stiff axial and rotational motions, it inflates the reduced K_s and with it the error of
+#: every root of the p x p solve.  (With 1e-10 the cantilever's roots, converged to 1e-13,
+#: moved by 1e-8 after one such expansion and then diverged, on some BLAS kernels and not on
+#: others: the fallbacks to Arnoldi of issue 19.)
+DEPENDENT = float(np.sqrt(np.finfo(float).eps))
 
 
 def _adjoint_times(V, W):
@@ -262,8 +269,12 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
                     return None
                 blocks.append(solved)
         if projection.expand(np.hstack(blocks)) == 0:
-            # the basis cannot grow (it spans the whole space): the Ritz pairs are the roots
-            return (lam, X, R, shifts, iteration, moved) if np.all(eta < RESIDUAL_TOLERANCE) else None
+            # nothing new to add at this precision (every correction is below DEPENDENT of its
+            # direction, or the basis spans the whole space): the Ritz pairs are as good as a
+            # basis in double precision makes them, and the caller polishes those whose
+            # backward error is still above RESIDUAL_TOLERANCE by Newton's method on the full
+            # problem, which solves for the correction instead of subtracting it out
+            return lam, X, R, shifts, iteration, moved
         previous = lam
     return None
 
