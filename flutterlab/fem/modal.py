@@ -23,6 +23,8 @@ import scipy.sparse.linalg as spla
 
 from .. import _validate
 from ..errors import ModelError
+from ..modes import classification
+from ..modes.core import _assembly_deck_shapes
 
 #: Below this many reduced DOFs the eigenproblem is solved densely.
 DENSE_LIMIT = 200
@@ -37,16 +39,36 @@ def natural_modes(asm, n_modes: int, sigma: float | None = None) -> tuple[np.nda
     massive = np.count_nonzero(asm.M.diagonal() > 0)
     if n_modes > massive:
         raise ModelError(f"modal: asked for {n_modes} modes, the model has only {massive} DOFs with mass")
-    if asm.n < DENSE_LIMIT or n_modes >= asm.n - 1:
-        eigenvalues, shapes = _dense(asm, n_modes)
+    # one mode beyond those asked for, so that a repeated frequency at the last one is seen whole
+    # (its symmetric member is kept: mirror_rotation orders them so)
+    computed = min(n_modes + 1, massive)
+    if asm.n < DENSE_LIMIT or computed >= asm.n - 1:
+        eigenvalues, shapes = _dense(asm, computed)
     else:
-        eigenvalues, shapes = _arpack(asm, n_modes, sigma)
+        eigenvalues, shapes = _arpack(asm, computed, sigma)
     order = np.argsort(eigenvalues)
     eigenvalues, shapes = eigenvalues[order], shapes[:, order]
     if eigenvalues[0] <= 0:
         raise ModelError(f"modal: a non-positive eigenvalue {eigenvalues[0]:.3e}: the model is unstable "
                          "(e.g. compressive geometric stiffness)")
-    return np.sqrt(eigenvalues), _normalize(asm.M, shapes)
+    omega, shapes = _resolved_repeated(asm, np.sqrt(eigenvalues), _normalize(asm.M, shapes))
+    return omega[:n_modes], shapes[:, :n_modes]
+
+
+def _resolved_repeated(asm, omega, shapes):
+    """Repeated frequencies' modes rotated into symmetric and antisymmetric ones
+    (:func:`flutterlab.modes.classification.mirror_rotation`), their frequencies the Rayleigh
+    quotients of the rotated shapes: what the eigensolver left to round-off, decided by rule."""
+    if not classification.degenerate_clusters(omega) or not hasattr(asm, "deck_stations") or len(asm.deck_stations()) < 3:
+        return omega, shapes
+    rotation = classification.mirror_rotation(omega, _assembly_deck_shapes(asm, shapes), getattr(asm, "B_ref", None))
+    if np.array_equal(rotation, np.eye(omega.size)):
+        return omega, shapes
+    rotated = _normalize(asm.M, shapes @ rotation)
+    quotients = np.einsum("im,im->m", rotated, asm.K @ rotated)
+    changed = np.any(rotation != np.eye(omega.size), axis=0)
+    omega = np.where(changed, np.sqrt(quotients), omega)
+    return omega, rotated
 
 
 def _dense(asm, n_modes):
@@ -81,10 +103,18 @@ def _arpack(asm, n_modes, sigma):
     return spla.eigsh(asm.K.tocsc(), sigma=sigma, **options)
 
 
+#: Components within this (relative) of a shape's largest one tie for "largest" (the sign rule).
+SIGN_TIE = 1e-6
+
+
 def _normalize(M, shapes):
+    """Unit generalized mass, and the sign that makes the largest component positive: the first
+    DOF (in order) within SIGN_TIE of the largest, since an antisymmetric mode's largest motion
+    comes in mirror pairs of one size whose order round-off would otherwise decide."""
     generalized = np.einsum("im,im->m", shapes, M @ shapes)
     shapes = shapes / np.sqrt(generalized)
-    largest = np.argmax(np.abs(shapes), axis=0)
+    size = np.abs(shapes)
+    largest = np.argmax(size >= (1 - SIGN_TIE) * size.max(axis=0), axis=0)
     signs = np.sign(shapes[largest, np.arange(shapes.shape[1])])
     return shapes * np.where(signs == 0, 1.0, signs)
 

@@ -19,6 +19,12 @@ SYMMETRY_STATION_TOLERANCE = 1e-3
 SYMMETRY_CORRELATION = 0.9
 #: A mode whose deck-motion measure is below this fraction of the largest one's does not move the deck.
 DECK_MOTION_TOLERANCE = 1e-10
+#: Natural frequencies closer than this (relative) are one eigenvalue: which vectors of its
+#: eigenspace an eigensolver returns is then decided by round-off (the two side spans of a
+#: symmetric bridge twist at one frequency), and :func:`mirror_rotation` chooses them instead.
+#: The nearest distinct pair of the shipped models is 7e-6 apart (the three-span bridge's
+#: L-A-1 and L-S-2), and the frequencies of a repeated one agree to about 1e-12.
+DEGENERATE_FREQUENCY = 1e-6
 
 
 def energy_measures(shapes: DeckShapes, B: float) -> np.ndarray:
@@ -58,6 +64,52 @@ def mirror_function(s: np.ndarray) -> Callable[[np.ndarray], np.ndarray] | None:
     if np.max(gaps) > SYMMETRY_STATION_TOLERANCE * (ss[-1] - ss[0]):
         return None
     return lambda f: np.interp(mirrored, ss, f[order])
+
+
+def degenerate_clusters(omega: np.ndarray, tolerance: float = DEGENERATE_FREQUENCY) -> list[np.ndarray]:
+    """Runs of (ascending) frequencies each within ``tolerance`` (relative) of the next, two or more long."""
+    omega = np.asarray(omega, dtype=float)
+    runs, run = [], [0]
+    for j in range(1, omega.size):
+        if omega[j] - omega[j - 1] <= tolerance * abs(omega[j]):
+            run.append(j)
+        else:
+            runs.append(run)
+            run = [j]
+    runs.append(run)
+    return [np.array(r) for r in runs if len(r) > 1]
+
+
+def mirror_rotation(omega: np.ndarray, shapes: DeckShapes, B: float | None) -> np.ndarray:
+    r"""The orthogonal (m, m) rotation that makes each repeated eigenvalue's modes symmetric and
+    antisymmetric: identity outside the :func:`degenerate_clusters`.
+
+    Within a cluster of k modes (deck shapes :math:`F`, columns h, p and the edge motion
+    :math:`B\alpha/2`), the mirror image about the middle of the deck is the operator P of
+    :func:`mirror_function` (h, p and alpha all keep their sign under the mirror: the
+    torsional rotation is an axial vector along the axis); the eigenvectors Q of the k x k
+    :math:`G = F^T W P F` (W the station weights, G symmetrized) give the modes :math:`F Q`
+    that P maps to plus or minus themselves, ordered from the most symmetric (eigenvalue of G
+    near +1) to the most antisymmetric.  Any orthogonal mix of a repeated eigenvalue's modes
+    is as much an eigenbasis, so the rotated modes stay M-orthonormal natural modes; and the
+    rotation decides what the eigensolver left to round-off.  Where the stations are not
+    mirror images the modes are left as they are (no such rule is known there).
+    """
+    m = shapes.n_modes
+    rotation = np.eye(m)
+    mirror = mirror_function(shapes.s)
+    if mirror is None:
+        return rotation
+    w = np.sqrt(station_weights(shapes.s, shapes.deck))[:, None]
+    edge = (B / 2) if B else 1.0
+    for cluster in degenerate_clusters(omega):
+        F = np.vstack([w * shapes.h[:, cluster], w * shapes.p[:, cluster], w * edge * shapes.alpha[:, cluster]])
+        mirrored = np.vstack([w * np.apply_along_axis(mirror, 0, getattr(shapes, name)[:, cluster]) * factor
+                              for name, factor in (("h", 1.0), ("p", 1.0), ("alpha", edge))])
+        G = F.T @ mirrored
+        parity, Q = np.linalg.eigh(0.5 * (G + G.T))
+        rotation[np.ix_(cluster, cluster)] = Q[:, np.argsort(-parity, kind="stable")]
+    return rotation
 
 
 def symmetry_labels(shapes: DeckShapes, dominant: np.ndarray) -> tuple[list[str], np.ndarray]:
