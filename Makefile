@@ -13,7 +13,7 @@ STAMP := $(VENV)/.installed
 export OPENBLAS_NUM_THREADS ?= 1
 export OMP_NUM_THREADS ?= 1
 
-.PHONY: all venv book notebooks test pytest nbval inputs reproduction check-pages generate check-generated clean
+.PHONY: all venv book notebooks test pytest nbval inputs reproduction check-pages portability portable-checks generate check-generated clean
 
 all: test
 
@@ -76,6 +76,27 @@ check-pages: $(STAMP)
 	fi
 
 test: pytest nbval inputs reproduction check-pages
+
+# The numerically sensitive part of the suite (the solvers' tests, nbval on every notebook, the
+# reproduction checks on what nbval wrote) on other arithmetic than this machine's defaults: two
+# other OpenBLAS kernels, two BLAS threads, and numpy without its AVX2/AVX-512 dispatch (baseline
+# x86-64-v2; ignored where numpy is built for another architecture). A checked digit that moves
+# here was never determined by the method (book: "Reproducibility", in the running chapter).
+PORTABLE_TESTS := $(wildcard tests/test_flutter_*.py) $(wildcard tests/test_fem_*.py) tests/test_modes.py \
+  tests/test_sensitivity.py tests/test_uncertainty.py tests/test_classical.py tests/test_iabse.py tests/test_examples.py
+PORTABILITY_SETTINGS := "OPENBLAS_CORETYPE=Sandybridge" "OPENBLAS_CORETYPE=Prescott" \
+  "OPENBLAS_NUM_THREADS=2 NPY_DISABLE_CPU_FEATURES=X86_V3,X86_V4,AVX512_ICL,AVX512_SPR"
+
+portability: $(STAMP)
+	@for setting in $(PORTABILITY_SETTINGS); do \
+	  echo "== portability: $$setting"; \
+	  env $$setting $(MAKE) --no-print-directory portable-checks || exit 1; \
+	done
+
+portable-checks: $(STAMP)
+	@$(PY) -c "import os, numpy; print('  BLAS kernel', os.environ.get('OPENBLAS_CORETYPE', 'default'), '| BLAS threads', os.environ.get('OPENBLAS_NUM_THREADS'), '| numpy SIMD off:', os.environ.get('NPY_DISABLE_CPU_FEATURES', 'none'))"
+	$(PY) -m pytest -q -p no:cacheprovider $(PORTABLE_TESTS)
+	$(MAKE) --no-print-directory nbval reproduction
 
 generate: $(STAMP)
 	$(PY) -m flutterlab.symbolic

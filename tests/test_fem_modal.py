@@ -406,3 +406,56 @@ def test_corrected_inertia_reproduces_the_papers_empirical_flutter_speeds():
     assert classical.selberg(*args) == pytest.approx(93.88, rel=5e-3)
     printed = (40.0, a["m"], 5.44e5, omega_h, omega_alpha)
     assert classical.selberg(*printed) < 60.0 and classical.rocard(*printed) < 60.0
+
+
+# --- issue 19: repeated frequencies decided by rule, not by round-off ------------------------------
+
+def _three_span():
+    return Model.from_json(MODELS / "three_span_cable_stayed.json")
+
+
+def test_the_side_spans_torsion_pair_is_one_symmetric_and_one_antisymmetric_mode():
+    """The three-span bridge's two side spans are identical: their torsion modes share one
+    frequency (to round-off), and an eigensolver returns any mix of the two.  The mix returned
+    is rotated into the mirror-symmetric and -antisymmetric pair, symmetric first."""
+    modes = modal(_three_span(), 30)
+    table = modes.table
+    pair = table[(table["dominant"] == "T") & np.isclose(table["omega"], 8.2551, atol=1e-4)]
+    assert list(pair["symmetry"]) == ["S", "A"]
+    np.testing.assert_allclose(pair["mirror_correlation"], [1.0, -1.0], atol=1e-9)
+    assert pair["omega"].iloc[1] - pair["omega"].iloc[0] < 1e-9 * pair["omega"].iloc[0]
+    # every mode of the model is S or A: nothing is left to round-off
+    assert set(table["symmetry"]) == {"S", "A"}
+
+
+def test_any_mix_of_a_repeated_frequency_gives_the_same_modes():
+    """The rotation depends on the eigenspace, not on the basis the solver chose: mixing the pair
+    by any rotation (what another BLAS kernel does) gives the same shapes, signs included."""
+    import sys
+
+    modal_module = sys.modules["flutterlab.fem.modal"]  # flutterlab.fem.modal is also the function
+    asm = _three_span().assemble()
+    omega, shapes = natural_modes(asm, 30)
+    pair = np.flatnonzero(np.isclose(omega, 8.2551, atol=1e-4))
+    assert pair.size == 2
+    for angle in (0.3, 1.1, 2.5):
+        c, s = np.cos(angle), np.sin(angle)
+        mixed = shapes.copy()
+        mixed[:, pair] = shapes[:, pair] @ np.array([[c, -s], [s, c]])
+        again_omega, again = modal_module._resolved_repeated(asm, omega.copy(), mixed)
+        np.testing.assert_allclose(again[:, pair], shapes[:, pair], atol=1e-9 * np.abs(shapes[:, pair]).max())
+        np.testing.assert_allclose(again_omega, omega, rtol=1e-12)
+
+
+def test_an_antisymmetric_shape_keeps_its_sign_when_its_mirror_pair_trades_places():
+    """The sign rule: the largest component positive, the first in DOF order among those within
+    SIGN_TIE of the largest, so that round-off in which of a mirror pair is larger flips nothing."""
+    from flutterlab.fem.modal import SIGN_TIE, _normalize
+
+    shape = np.array([0.2, -1.0, 0.5, 1.0, -0.2])[:, None]
+    M = np.eye(5)
+    for tilt in (1e-12, -1e-12):
+        tilted = shape * (1 + np.array([0, tilt, 0, -tilt, 0]))[:, None]
+        normalized = _normalize(M, tilted)
+        assert normalized[1, 0] > 0  # the first of the pair of equal size is the positive one
+    assert SIGN_TIE < 1e-3

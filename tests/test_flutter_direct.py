@@ -17,7 +17,7 @@ from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, ModelError
 from flutterlab.fem import Deck, Model, Section, modal
 from flutterlab.flutter import direct, multimode
-from flutterlab.flutter.direct import rayleigh_coefficients
+from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients
 
 MODEL = Path(__file__).resolve().parents[1] / "data" / "models" / "cantilever_airfoil.json"
 #: Table 2, 'Present' columns: modes combined -> (U_f m/s, omega_f rad/s).
@@ -217,7 +217,12 @@ def test_direct_invariance_with_all_18_measured_derivatives():
     reference = _sorted_roots(direct(cantilever(8, derivatives=fd), rho=1.25, K=K))
     for axis, wind in (((1.0, 0.0, 0.0), (0.0, -1.0, 0.0)), ((0.0, -1.0, 0.0), (1.0, 0.0, 0.0))):
         turned = _sorted_roots(direct(cantilever(8, axis, wind, derivatives=fd), rho=1.25, K=K))
-        np.testing.assert_allclose(turned, reference, rtol=1e-9, atol=1e-12)
+        # to the accuracy direct promises for each root, ACCURACY |lambda|, so two solves may
+        # differ by twice that (a 1e-9 test on the damping alone passed or failed with the BLAS
+        # kernel: issue 19)
+        np.testing.assert_array_equal(turned[:, 0], reference[:, 0])
+        magnitude = np.hypot(reference[:, 1], reference[:, 2])
+        assert np.all(np.abs(turned[:, 1:] - reference[:, 1:]) <= 2 * ACCURACY * magnitude[:, None])
 
 
 # --- issue 9: which roots are branches, and round-off crossings ----------------------------------------
