@@ -175,7 +175,10 @@ def test_modal_form_does_not_assume_unit_generalized_mass(section):
             return self
 
     c = multimode(Rescaled(section, [3.0, 0.1])).critical
-    assert c.U == pytest.approx(base.U, rel=1e-9) and c.omega == pytest.approx(base.omega, rel=1e-9)
+    # the onset is refined to K_TOLERANCE in K, so U = B omega / K to about that over K (each
+    # refinement stops anywhere within it): a tolerance from the method, not a fixed 1e-9
+    tolerance = _onset_tolerance(base)
+    assert c.U == pytest.approx(base.U, rel=tolerance) and c.omega == pytest.approx(base.omega, rel=tolerance)
 
 
 def test_plot_returns_a_figure_with_the_critical_point(section):
@@ -228,7 +231,7 @@ def test_selection_by_label_and_index_agree():
     assert a.U == pytest.approx(b.U, rel=1e-12)
     # Theodorsen has no lateral derivatives: the lateral branch is neutral, never a crossing
     full = multimode(modes)
-    assert full.critical.U == pytest.approx(a.U, rel=1e-9)
+    assert full.critical.U == pytest.approx(a.U, rel=_onset_tolerance(a))
     assert (full.onsets["mode"] != "L-1").all()
     assert isinstance(full.branches, pd.DataFrame)
 
@@ -294,3 +297,11 @@ def test_the_solvers_stay_functions_after_their_modules_are_imported():
             "assert callable(f.multimode) and callable(f.direct), (f.multimode, f.direct)\n"
             "assert callable(flutterlab.multimode) and callable(flutterlab.direct)\n")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def _onset_tolerance(critical):
+    """What two refinements of one onset may differ by (relative): each stops within K_TOLERANCE
+    of the root in K, and the eigenvalues it stops on are exact to about 1e-13 here."""
+    from flutterlab.flutter.onset import K_TOLERANCE
+
+    return 2 * K_TOLERANCE / critical.K + 1e-12
