@@ -174,8 +174,9 @@ def onset_summary(result) -> dict:
     """What a study keeps of one analysis: U, omega, K and mode of the critical state (NaN when none)."""
     c = result.critical
     if c is None:
-        return {"U": np.nan, "omega": np.nan, "K": np.nan, "mode": "", "flutter": False, "message": result.message}
-    return {"U": c.U, "omega": c.omega, "K": c.K, "mode": c.mode, "flutter": True, "message": ""}
+        return {"U": np.nan, "omega": np.nan, "K": np.nan, "mode": "", "flutter": False, "failed": False,
+                "message": result.message}
+    return {"U": c.U, "omega": c.omega, "K": c.K, "mode": c.mode, "flutter": True, "failed": False, "message": ""}
 
 
 @contextlib.contextmanager
@@ -252,7 +253,8 @@ def _study_item(variant, analysis):
     try:
         return onset_summary(analysis(derivatives, **changes))
     except FlutterlabError as error:
-        return {"U": np.nan, "omega": np.nan, "K": np.nan, "mode": "", "flutter": False, "message": str(error)}
+        return {"U": np.nan, "omega": np.nan, "K": np.nan, "mode": "", "flutter": False, "failed": True,
+                "message": str(error)}
 
 
 def study(analysis, variants, client=None, progress=True, n_workers=None) -> pd.DataFrame:
@@ -290,13 +292,40 @@ class MonteCarlo:
 
     @property
     def summary(self) -> pd.Series:
-        """mean, std, 5 % quantile of U_f over the samples that flutter; the fraction that does not."""
-        U = self.samples.loc[self.samples["flutter"], "U"].to_numpy()
+        """The statistics of U_f over the samples, with what the samples that did not flutter allow.
+
+        A sample that finds no flutter in the range searched has its U_f above that range: the
+        sample is censored, not absent.  So ``q05`` (the 5 % quantile) counts such samples as
+        larger than every onset found (defined while fewer than 95 % of them are censored), and
+        ``mean`` and ``std`` are NaN as soon as one sample is censored (they are not known then);
+        ``mean_fluttering`` and ``std_fluttering`` are over the fluttering samples only, a lower
+        bound and its scatter.  ``no_flutter`` is the fraction censored, ``failed`` the fraction
+        whose analysis raised an error (left out of every statistic, with their messages in
+        ``samples``).
+        """
+        samples = self.samples
+        failed = samples["failed"].to_numpy(dtype=bool) if "failed" in samples else np.zeros(len(samples), bool)
+        fluttering = samples["flutter"].to_numpy(dtype=bool)
+        U = samples.loc[fluttering, "U"].to_numpy(dtype=float)
+        solved = int(np.count_nonzero(~failed))
+        censored = solved - U.size
+        # censored samples as +inf: a quantile that does not reach them is exact
+        ranked = np.sort(np.concatenate([U, np.full(censored, np.inf)]))
+        q05 = np.nan
+        if ranked.size:
+            with np.errstate(invalid="ignore"):
+                q05 = float(np.quantile(ranked, 0.05))
+            q05 = q05 if np.isfinite(q05) else np.nan
+        complete = censored == 0
         return pd.Series({
-            "n": len(self.samples), "U_nominal": self.U_nominal,
-            "mean": U.mean() if U.size else np.nan, "std": U.std(ddof=1) if U.size > 1 else np.nan,
-            "q05": np.quantile(U, 0.05) if U.size else np.nan,
-            "no_flutter": 1.0 - U.size / max(len(self.samples), 1),
+            "n": len(samples), "U_nominal": self.U_nominal,
+            "mean": U.mean() if complete and U.size else np.nan,
+            "std": U.std(ddof=1) if complete and U.size > 1 else np.nan,
+            "q05": q05,
+            "mean_fluttering": U.mean() if U.size else np.nan,
+            "std_fluttering": U.std(ddof=1) if U.size > 1 else np.nan,
+            "no_flutter": censored / max(solved, 1),
+            "failed": float(np.count_nonzero(failed)) / max(len(samples), 1),
             "first_order_std": self.first_order_std,
             "first_order_q05": self.U_nominal - 1.6448536269514722 * self.first_order_std,
         })
@@ -311,8 +340,10 @@ class MonteCarlo:
         else:
             fig = ax.figure
         U = self.samples.loc[self.samples["flutter"], "U"].to_numpy()
+        shown = f"{U.size} samples" if U.size == len(self.samples) else \
+            f"the {U.size} of {len(self.samples)} samples that flutter in the range searched"
         ax.hist(U, bins=bins, density=True, color="#6f9bc8", edgecolor="white", linewidth=0.5,
-                label=f"Monte Carlo ({U.size} samples)")
+                label=f"Monte Carlo ({shown})")
         s = self.first_order_std
         grid = np.linspace(min(U.min(), self.U_nominal - 4 * s), max(U.max(), self.U_nominal + 4 * s), 300)
         if s > 0:

@@ -24,24 +24,38 @@ PI = np.pi
 
 # --------------------------------------------------------------------------- Theodorsen
 
-# Theodorsen's function C(k) = F + iG as tabulated in the classical literature (Theodorsen 1935,
-# NACA Report 496; reproduced in Bisplinghoff, Ashley and Halfman 1955, "Aeroelasticity", ch. 5, and
-# Fung 1955, "An Introduction to the Theory of Aeroelasticity", ch. 6), to four decimals.  Quoted from
-# those tables as remembered (no copy could be opened while writing this test); two further values
-# recalled for k = 0.8 and 1.5 disagreed with the computation in the fourth decimal and were left out
-# as unreliable recollections rather than kept or "corrected".
-PUBLISHED_C = [
-    (0.1, 0.8319, -0.1723), (0.2, 0.7276, -0.1886), (0.3, 0.6650, -0.1793), (0.4, 0.6250, -0.1650),
-    (0.5, 0.5979, -0.1507), (0.6, 0.5788, -0.1378), (1.0, 0.5394, -0.1003), (2.0, 0.5129, -0.0577),
-    (4.0, 0.5037, -0.0305), (10.0, 0.5006, -0.0124),
-]
+# Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)), H_n = J_n - i Y_n the Hankel functions of
+# the second kind (Theodorsen 1935, NACA Report 496), so that
+#   C = (J1 - i Y1) / ((J1 + Y0) + i (J0 - Y1)).
+# The reference evaluates J_n and Y_n from their integral representations by quadrature, not by the
+# Hankel routine the package calls: Bessel's integral J_n(x) = (1/pi) int_0^pi cos(n t - x sin t) dt
+# (DLMF 10.9.2) and Schlaefli's Y_n(x) = (1/pi) int_0^pi sin(x sin t - n t) dt
+# - (1/pi) int_0^inf (e^(n t) + (-1)^n e^(-n t)) e^(-x sinh t) dt (DLMF 10.9.7), both for x > 0.
+# (An earlier version of this test quoted a four-decimal table "as remembered"; it is gone.)
+
+def _bessel_by_quadrature(n, x):
+    from scipy.integrate import quad
+
+    options = dict(epsabs=1e-13, epsrel=1e-12, limit=400)
+    J = quad(lambda t: np.cos(n * t - x * np.sin(t)), 0.0, np.pi, **options)[0] / np.pi
+    first = quad(lambda t: np.sin(x * np.sin(t) - n * t), 0.0, np.pi, **options)[0]
+    # the tail's integrand is below e^-700 beyond x sinh t = 700 + n t
+    end = float(np.arcsinh(800.0 / x))
+    tail = quad(lambda t: np.exp(n * t - x * np.sinh(t)) + (-1) ** n * np.exp(-n * t - x * np.sinh(t)), 0.0, end,
+                **options)[0]
+    return J, (first - tail) / np.pi
 
 
-@pytest.mark.parametrize("k, F, G", PUBLISHED_C)
-def test_theodorsen_function_matches_the_published_table(k, F, G):
-    C = theodorsen_function(k)
-    assert C.real == pytest.approx(F, abs=6e-5)
-    assert C.imag == pytest.approx(G, abs=6e-5)
+def _theodorsen_by_quadrature(k):
+    J0, Y0 = _bessel_by_quadrature(0, k)
+    J1, Y1 = _bessel_by_quadrature(1, k)
+    return (J1 - 1j * Y1) / ((J1 + Y0) + 1j * (J0 - Y1))
+
+
+@pytest.mark.parametrize("k", [0.02, 0.1, 0.2, 0.35, 0.5, 0.8, 1.0, 1.5, 2.0, 4.0, 10.0])
+def test_theodorsen_function_against_bessel_integrals(k):
+    # measured: the two agree to 4e-16; the quadrature's own tolerance is 1e-12 (C is of order one)
+    assert abs(theodorsen_function(k) - _theodorsen_by_quadrature(k)) < 1e-11
 
 
 def test_theodorsen_function_limits():

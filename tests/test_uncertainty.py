@@ -79,17 +79,25 @@ def test_point_std_from_a_coefficient_of_variation(bridge):
         point_std(d, cov=-1)
 
 
-def test_first_order_std_is_the_linear_propagation(bridge):
+def test_first_order_std_is_the_propagation_by_finite_differences(bridge):
+    """The reference is independent of the sensitivity module: U_f re-solved with each measured
+    A2 point moved by +-h (central differences), the linear propagation of independent scatter
+    sqrt(sum (dU/dp_i sigma_i)^2) formed from them.  The onset is refined to 1e-10 in K, so with
+    h = 1e-4 the differences are good to about 1e-5 relative; their truncation error is h^2."""
     d, analysis = bridge
     table = sensitivity(analysis(d), kinds=("point",))
     std = point_std(d, cov=0.05)
-    rows = table[table["name"] == "A2"]
-    only_a2 = first_order_std(table, {"A2": std["A2"]})
-    assert only_a2 == pytest.approx(np.sqrt(np.sum((rows["dU_dp"].to_numpy() * std["A2"]) ** 2)), rel=1e-14)
-    # a small scatter: the Monte Carlo std of a linearized U approaches the first order; here the
-    # exact check is on the sum of squares over every point
-    total = first_order_std(table, std)
-    assert total ** 2 == pytest.approx(sum(first_order_std(table, {n: s}) ** 2 for n, s in std.items()), rel=1e-12)
+    _, values = d.measured("A2")
+    h = 1e-4
+    slopes = []
+    for i in range(values.size):
+        step = np.zeros(values.size)
+        step[i] = h
+        up = analysis(d.with_values({"A2": values + step})).critical.U
+        down = analysis(d.with_values({"A2": values - step})).critical.U
+        slopes.append((up - down) / (2 * h))
+    by_differences = np.sqrt(np.sum((np.array(slopes) * std["A2"]) ** 2))
+    assert first_order_std(table, {"A2": std["A2"]}) == pytest.approx(by_differences, rel=1e-4)
 
 
 def test_perturbed_tables_are_reproducible(bridge):
@@ -154,3 +162,49 @@ def test_analysis_runs_after_the_direct_submodule_was_imported_first():
             "print(FlutterAnalysis(m, rho=1.22, damping=0.003)().critical.U > 0)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "True"
+
+
+def _samples(U, failed=()):
+    """A MonteCarlo's samples: U (NaN where a sample found no flutter), and failed analyses."""
+    from flutterlab.uncertainty import MonteCarlo
+
+    U = np.asarray(U, dtype=float)
+    flags = np.zeros(U.size, dtype=bool)
+    flags[list(failed)] = True
+    import pandas as pd
+
+    frame = pd.DataFrame({"sample": range(U.size), "U": U, "flutter": np.isfinite(U) & ~flags, "failed": flags})
+    return MonteCarlo(frame, U_nominal=50.0, first_order_std=1.0, seed=0)
+
+
+def test_samples_without_flutter_are_censored_not_dropped():
+    """Issue 24: a sample that finds no flutter in the range searched has U_f above that range.
+    Dropping it from the statistics biased them low.  The reference: the same quantile with the
+    censored samples put at any value above every onset found (1e6 m/s here)."""
+    onsets = np.linspace(40.0, 60.0, 18)
+    mc = _samples(np.concatenate([onsets, [np.nan, np.nan]]))
+    s = mc.summary
+    assert s["no_flutter"] == pytest.approx(2 / 20)
+    assert s["q05"] == pytest.approx(np.quantile(np.concatenate([onsets, [1e6, 1e6]]), 0.05), rel=1e-14)
+    assert np.isnan(s["mean"]) and np.isnan(s["std"])  # not known with censored samples
+    assert s["mean_fluttering"] == pytest.approx(onsets.mean(), rel=1e-14)
+    assert s["std_fluttering"] == pytest.approx(onsets.std(ddof=1), rel=1e-14)
+    # every sample fluttering: the plain statistics
+    full = _samples(onsets).summary
+    assert full["mean"] == pytest.approx(onsets.mean(), rel=1e-14) and full["no_flutter"] == 0.0
+    assert full["q05"] == pytest.approx(np.quantile(onsets, 0.05), rel=1e-14)
+
+
+def test_a_quantile_among_the_censored_samples_is_not_known():
+    mc = _samples([45.0] + [np.nan] * 19)  # 95 % censored: the 5 % quantile lies among them
+    s = mc.summary
+    assert np.isnan(s["q05"]) and s["no_flutter"] == pytest.approx(0.95)
+
+
+def test_failed_analyses_are_counted_apart_from_the_censored():
+    mc = _samples([45.0, 50.0, np.nan, 55.0, 60.0], failed=[3])
+    s = mc.summary
+    assert s["failed"] == pytest.approx(1 / 5)
+    assert s["no_flutter"] == pytest.approx(1 / 4)  # of the four analyses that ran
+    assert np.isnan(s["mean"])
+    assert s["mean_fluttering"] == pytest.approx(np.mean([45.0, 50.0, 60.0]))
