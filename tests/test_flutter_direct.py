@@ -57,18 +57,53 @@ def modes(model):
     return modal(model, 48)  # every mode of the 48-DOF model
 
 
+#: The paper locates each onset by linear interpolation between the two points of its K grid around
+#: the sign change (its step 4), on a grid it does not publish; we refine the onset to 1e-10 in K.
+#: Assumed: its grid is no coarser than PAPER_GRID_STEP in K.
+PAPER_GRID_STEP = 0.1
+
+
+def _interpolation_effect(modes, use):
+    """``(dU, domega)`` (relative, positive): how far the paper's step 4 on a uniform grid of
+    PAPER_GRID_STEP moves this analysis' onset from the refined one -- the tolerance, computed."""
+    K = np.arange(PAPER_GRID_STEP, 3.0 + 1e-12, PAPER_GRID_STEP)
+    result = multimode(modes, use=use, K=K)
+    onset = result.onsets[result.onsets["kind"] == "onset"].sort_values("U").iloc[0]
+    return abs(onset["U_interp"] / onset["U"] - 1), abs(onset["omega_interp"] / onset["omega"] - 1)
+
+
+def _printed(value, decimals):
+    """Half a unit of the last digit printed, relative."""
+    return 0.5 * 10.0 ** -decimals / abs(value)
+
+
 def test_direct_reproduces_table_3(direct_result, modes):
     c = direct_result.critical
-    assert c.U == pytest.approx(TABLE_3_DIRECT[0], rel=1e-2)
-    assert c.omega == pytest.approx(TABLE_3_DIRECT[1], rel=1e-2)
+    dU, domega = _interpolation_effect(modes, None)
+    assert c.U == pytest.approx(TABLE_3_DIRECT[0], rel=dU + _printed(TABLE_3_DIRECT[0], 2))
+    assert c.omega == pytest.approx(TABLE_3_DIRECT[1], rel=domega + _printed(TABLE_3_DIRECT[1], 3))
     assert c.mode == modes.labels[1]  # the branch of mode 2 (T-1 in Table 1) goes unstable
 
 
-@pytest.mark.parametrize("n", sorted(TABLE_2))
+@pytest.mark.parametrize("n", [2, 4, 7])
 def test_multimode_reproduces_table_2(modes, n):
     c = multimode(modes, use=list(range(n))).critical
-    assert c.U == pytest.approx(TABLE_2[n][0], rel=1e-2)
-    assert c.omega == pytest.approx(TABLE_2[n][1], rel=1e-2)
+    dU, domega = _interpolation_effect(modes, list(range(n)))
+    assert c.U == pytest.approx(TABLE_2[n][0], rel=dU + _printed(TABLE_2[n][0], 2))
+    assert c.omega == pytest.approx(TABLE_2[n][1], rel=domega + _printed(TABLE_2[n][1], 3))
+
+
+def test_table_2s_three_mode_row_is_its_two_mode_onset(modes):
+    """The paper's 3-mode onset equals its 2-mode one to the printed digit, though V-2 moves the
+    refined onset by +0.26 %: the explanation, tested -- V-2's effect is absent from the paper's
+    value, which is our 2-mode onset within the interpolation's tolerance, and our 3-mode onset
+    differs from it by more than that."""
+    two = multimode(modes, use=[0, 1]).critical
+    three = multimode(modes, use=[0, 1, 2]).critical
+    dU, domega = _interpolation_effect(modes, [0, 1])
+    assert two.U == pytest.approx(TABLE_2[3][0], rel=dU + _printed(TABLE_2[3][0], 2))
+    assert two.omega == pytest.approx(TABLE_2[3][1], rel=domega + _printed(TABLE_2[3][1], 3))
+    assert three.U / two.U - 1 > dU
 
 
 def test_direct_equals_multimode_with_all_modes(modes, direct_result):
