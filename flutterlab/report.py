@@ -95,12 +95,40 @@ def display(frame: pd.DataFrame, digits: int = 3) -> str:
         return shown.to_string(index=False, justify="left")
 
 
+#: What a reproduced table is computed from: the package, the notebooks' sources and the data.
+SOURCE_PATTERNS = ("flutterlab/**/*.py", "notebooks/*.md", "data/**/*")
+
+
+def sources_digest(root=REPOSITORY) -> str:
+    """sha256 over the files of SOURCE_PATTERNS under ``root`` (paths and contents, sorted): it
+    changes whenever the code or the data that write a result do."""
+    root = Path(root)
+    digest = hashlib.sha256()
+    files = sorted({path for pattern in SOURCE_PATTERNS for path in root.glob(pattern) if path.is_file()
+                    and "__pycache__" not in path.parts})
+    for path in files:
+        digest.update(path.relative_to(root).as_posix().encode("utf-8") + b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    return digest.hexdigest()
+
+
+def provenance_path(path) -> Path:
+    """The provenance record written beside a result table: ``<name>.provenance.json``."""
+    path = Path(path)
+    return path.with_name(path.stem + ".provenance.json")
+
+
 def save_result(frame: pd.DataFrame, name: str, directory=None) -> Path:
-    """Write a result table to ``results/<name>.csv`` (or ``directory``)."""
+    """Write a result table to ``results/<name>.csv`` (or ``directory``), with its provenance
+    beside it: the sha256 of the file as written and :func:`sources_digest` of the code and data
+    that wrote it, so that an edited or a stale table is recognized (tests/test_reproduction.py)."""
     directory = Path(directory) if directory is not None else RESULTS
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.csv"
     frame.to_csv(path, index=False, float_format="%.10g")
+    record = {"table": f"{name}.csv", "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+              "sources": sources_digest()}
+    provenance_path(path).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
     return path
 
 

@@ -3,8 +3,14 @@
 The notebooks write the tables (``flutterlab.report``); ``make test`` runs this file after
 nbval has executed them.  Run on its own without results it skips, unless
 ``FLUTTERLAB_REQUIRE_RESULTS=1`` (as ``make test`` sets), when missing tables fail.
+
+A table is checked as what it claims to be: written by the present code and data (its provenance
+record, :func:`flutterlab.report.save_result`), not edited since (its sha256), and complete (every
+row that data/paper/coverage.csv declares compared is there, and no other).
 """
 
+import hashlib
+import json
 import os
 
 import numpy as np
@@ -21,6 +27,9 @@ EXPECTED_TABLES = examples.expected_tables()
 RECOMPUTED_DIFFERENCE = 1e-5
 
 
+COVERAGE = pd.read_csv(report.PAPER_TABLES / "coverage.csv", comment="#", keep_default_na=False)
+
+
 def _load(name):
     path = report.RESULTS / f"{name}.csv"
     if not path.is_file():
@@ -28,6 +37,38 @@ def _load(name):
             pytest.fail(f"{path} is missing: the notebook that writes it did not run or did not write it")
         pytest.skip(f"{path} not written yet (run the notebooks first)")
     return pd.read_csv(path, keep_default_na=False)
+
+
+@pytest.mark.parametrize("name", EXPECTED_TABLES)
+def test_every_table_is_written_by_the_present_code_and_not_edited(name):
+    _load(name)
+    path = report.RESULTS / f"{name}.csv"
+    record_path = report.provenance_path(path)
+    assert record_path.is_file(), f"{path} has no provenance record: not written by flutterlab.report.save_result"
+    record = json.loads(record_path.read_text(encoding="utf-8"))
+    assert record["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest(), \
+        f"{path} was changed after the notebook wrote it"
+    assert record["sources"] == report.sources_digest(), \
+        f"{path} is stale: the code or data changed since it was written (re-run the notebooks: make test, make book)"
+
+
+@pytest.mark.parametrize("name", EXPECTED_TABLES)
+def test_every_declared_row_is_there_and_no_other(name):
+    frame = _load(name)
+    declared = COVERAGE[(COVERAGE["table"] == name) & (COVERAGE["status"] == "compared")]
+    assert len(declared) > 0, f"{name}: data/paper/coverage.csv declares no row of it"
+    expected = set(zip(declared["item"], declared["quantity"]))
+    found = list(zip(frame["item"], frame["quantity"]))
+    assert len(found) == len(set(found)), f"{name}: a row appears twice"
+    missing, extra = sorted(expected - set(found)), sorted(set(found) - expected)
+    assert not missing, f"{name}: rows declared in data/paper/coverage.csv are missing: {missing}"
+    assert not extra, f"{name}: rows not declared in data/paper/coverage.csv: {extra}"
+
+
+def test_every_absent_row_says_why():
+    absent = COVERAGE[COVERAGE["status"] == "absent"]
+    assert set(COVERAGE["status"]) <= {"compared", "absent"}
+    assert (absent["reason"].str.strip() != "").all()
 
 
 @pytest.mark.parametrize("name", EXPECTED_TABLES)
