@@ -79,13 +79,14 @@ test: pytest nbval inputs reproduction check-pages
 
 # The numerically sensitive part of the suite (the solvers' tests, nbval on every notebook, the
 # reproduction checks on what nbval wrote) on other arithmetic than this machine's defaults: two
-# other OpenBLAS kernels, two BLAS threads, and numpy without its AVX2/AVX-512 dispatch (baseline
-# x86-64-v2; ignored where numpy is built for another architecture). A checked digit that moves
-# here was never determined by the method (book: "Reproducibility", in the running chapter).
+# other OpenBLAS kernels, each with two BLAS threads, the second also with numpy's AVX2/AVX-512
+# dispatch off (baseline x86-64-v2; ignored where numpy is built for another architecture). Two
+# settings, not three, to keep it with make test within CI's 15 minutes on 2 cores. A checked digit
+# that moves here was never determined by the method (book: "Reproducibility", running chapter).
 PORTABLE_TESTS := $(wildcard tests/test_flutter_*.py) $(wildcard tests/test_fem_*.py) tests/test_modes.py \
   tests/test_sensitivity.py tests/test_uncertainty.py tests/test_classical.py tests/test_iabse.py tests/test_examples.py
-PORTABILITY_SETTINGS := "OPENBLAS_CORETYPE=Sandybridge" "OPENBLAS_CORETYPE=Prescott" \
-  "OPENBLAS_NUM_THREADS=2 NPY_DISABLE_CPU_FEATURES=X86_V3,X86_V4,AVX512_ICL,AVX512_SPR"
+PORTABILITY_SETTINGS := "OPENBLAS_CORETYPE=Sandybridge OPENBLAS_NUM_THREADS=2" \
+  "OPENBLAS_CORETYPE=Prescott OPENBLAS_NUM_THREADS=2 NPY_DISABLE_CPU_FEATURES=X86_V3,X86_V4,AVX512_ICL,AVX512_SPR"
 
 portability: $(STAMP)
 	@for setting in $(PORTABILITY_SETTINGS); do \
