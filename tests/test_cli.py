@@ -122,3 +122,54 @@ def test_report_on_bad_input_fails_before_a_kernel_starts(tmp_path, capsys):
                           "-o", tmp_path / "r.html"], capsys)
     assert status == 1 and "nothing.json" in err
     assert not (tmp_path / "r.html").exists()
+
+
+# --- issue 24: the command's other paths, with the numbers they print ---------------------------------
+
+def test_one_damping_ratio_per_mode_reaches_the_analysis(capsys):
+    modes = Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3))
+    ratios = [0.003 + 0.0005 * r for r in range(len(modes.omega))]
+    status, out, err = run(["flutter", "--modes", MODES, "--derivatives", BB3,
+                            "--damping", ",".join(f"{x:g}" for x in ratios)], capsys)
+    assert status == 0, err
+    expected = multimode(modes, damping=ratios).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    # and it is not the analysis with the file's single ratio
+    assert abs(expected.U - multimode(modes).critical.U) > 1e-3
+
+
+def test_a_models_derivatives_replaced_from_the_command_line(capsys):
+    status, out, err = run(["flutter", "--model", AIRFOIL, "--derivatives", STOREBAELT], capsys)
+    assert status == 0, err
+    model = read_model(AIRFOIL)
+    for deck in model.decks:
+        deck.derivatives = FlutterDerivatives.from_csv(STOREBAELT)
+    expected = direct(model).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    assert abs(expected.U - direct(read_model(AIRFOIL)).critical.U) > 1.0  # Theodorsen's is another speed
+    assert "replace those the model's decks name" in out
+
+
+def test_a_section_model_from_the_command_line(capsys):
+    status, out, err = run(["flutter", "--section", SECTION, "--derivatives", STOREBAELT], capsys)
+    assert status == 0, err
+    expected = multimode(Modes.section_from_json(SECTION, FlutterDerivatives.from_csv(STOREBAELT))).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+
+
+def test_what_out_writes_is_the_analysis(tmp_path, capsys):
+    import numpy as np
+    import pandas as pd
+
+    status, _, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--out", tmp_path], capsys)
+    assert status == 0, err
+    result = multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3)))
+    for name, frame in (("branches", result.branches), ("onsets", result.onsets),
+                        ("participation", result.participation)):
+        written = pd.read_csv(tmp_path / f"{name}.csv")
+        assert len(written) == len(frame), name
+        numeric = [c for c in frame.columns if pd.api.types.is_numeric_dtype(frame[c])]
+        assert numeric, name
+        for column in numeric:
+            np.testing.assert_allclose(written[column].to_numpy(dtype=float), frame[column].to_numpy(dtype=float),
+                                       rtol=1e-9, atol=1e-12, err_msg=f"{name}.csv, {column}")
