@@ -31,8 +31,8 @@ from ..errors import AnalysisInputError, ModelError
 from .. import _validate
 from . import inputs, projected
 from .analysis import ERROR_SAFETY, run
-from .eigen import (OVERDAMPED_RATIO, Eigen, companion_roots, newton_eigenpair,
-                    select_continuing)
+from .eigen import OVERDAMPED_RATIO, Eigen, companion_roots, newton_eigenpair
+from .matching import select_continuing
 from .sparse import RESIDUAL_TOLERANCE, SolverError, SparsePencil, backward_error, error_estimate, shift_invert
 from .grid import coarse_grid, default_range
 from .result import FlutterResult
@@ -100,7 +100,7 @@ class ModalPredictor:
     (the multi-mode Eq. 19 with the Rayleigh ratios) gives at each K ``m`` roots
     ``hat lambda_b`` (the m of largest imaginary part out of 2m, one per mode: no threshold)
     and shapes ``Phi y_b``.  They continue the natural modes by construction, and the full
-    roots are matched to them (:func:`.eigen.select_continuing`).  The 18 projected bases
+    roots are matched to them (:func:`.matching.select_continuing`).  The 18 projected bases
     are computed once (sparse times Phi): nothing n x n is formed.
     """
 

@@ -22,7 +22,7 @@ Which roots are branches.  The multi-mode problem keeps the n oscillatory roots 
 frequency (:func:`solve_companion`; its followed modes are damped below OVERDAMPED_RATIO).  The direct problem has overdamped roots on the real axis (the
 stiffness-proportional damping of the axial modes) and hundreds of stay and pylon roots: its
 branches are the roots that continue the followed natural modes, matched by frequency and
-shape to the reduced problem on those modes (:func:`select_continuing`), never chosen by an
+shape to the reduced problem on those modes (:func:`.matching.select_continuing`), never chosen by an
 oscillation threshold.  The sparse solver (:mod:`.sparse`) computes only the roots near them.
 
 Every root carries an error estimate (:func:`.sparse.error_estimate`): a damping within it of
@@ -44,7 +44,6 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError
 from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize
@@ -109,25 +108,6 @@ def companion_roots(mass, damping, stiffness) -> tuple[np.ndarray, np.ndarray]:
     delta = vec[..., n:, :]
     delta /= np.linalg.norm(delta, axis=-2, keepdims=True)
     return lam, delta
-
-
-def select_continuing(lam, vectors, lam_predicted, vectors_predicted) -> np.ndarray:
-    r"""Indices of the candidate roots that continue the predicted branches, one per branch.
-
-    The assignment (Hungarian) on the tracking's cost ``(1 - MAC) + |hat lambda_b - lambda_c| /
-    |hat lambda_b|`` between the predicted pairs (the reduced modal problem on the followed
-    natural modes) and the candidates: a root is a branch because its frequency and its shape
-    continue a natural mode, not because it passes an oscillation threshold (overdamped roots
-    on the real axis are far from every prediction).
-    """
-    from .tracking import assignment_cost, mac_matrix
-
-    mac = mac_matrix(vectors_predicted, vectors)
-    cost = assignment_cost(mac, lam_predicted, lam_predicted, lam)
-    rows, cols = linear_sum_assignment(cost)
-    out = np.empty(len(lam_predicted), dtype=int)
-    out[rows] = cols
-    return out
 
 
 def dense_errors(mass, damping, stiffness, lam, delta) -> np.ndarray:

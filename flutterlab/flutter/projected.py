@@ -40,7 +40,7 @@ iteration, ``x' = x - T(s)^{-1} r`` (the correction the residual still calls for
 below how far the root moved in the last expansion.
 
 Nothing guarantees that the basis catches a root the modes do not resemble; but the roots
-wanted are, by definition (:func:`.eigen.select_continuing`), those that continue the
+wanted are, by definition (:func:`.matching.select_continuing`), those that continue the
 natural modes, each is verified (backward error of Eq. 14), and a K where the iteration does
 not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Arnoldi
 (:func:`.sparse.shift_invert`), the complete search near each group.
@@ -216,7 +216,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     the current Ritz values of the roots not converged (``solves(s, B)`` factors it).
     ``predicted_coordinates`` (p0, n_b) the
     predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
-    candidates to predictions (:func:`.eigen.select_continuing`).  A root has converged when
+    candidates to predictions (:func:`.matching.select_continuing`).  A root has converged when
     its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
     PROJECTED_STEP in the last expansion, or stagnated there.  Returns ``(lam (n_b,), X (n, n_b),
     R (n, n_b), shifts (one per group), expansions, moved (n_b,))``, ``moved`` how far each

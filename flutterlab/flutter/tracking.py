@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from .eigen import Eigen
+from .matching import assignment_cost, mac_matrix  # noqa: F401 (mac_matrix: part of the tracking API)
 
 
 @dataclass
@@ -74,18 +75,6 @@ class Tracked:
     @property
     def omega(self):
         return self.lam.imag
-
-
-def mac_matrix(left, right) -> np.ndarray:
-    """MAC between every column of ``left`` and of ``right`` (unit columns), (..., n, m)."""
-    return np.abs(np.conj(np.swapaxes(left, -1, -2)) @ right) ** 2
-
-
-def assignment_cost(mac, lam_predicted, lam_previous, lam_candidates) -> np.ndarray:
-    """The cost c_bc of the module docstring for one step (n_branches x n_candidates)."""
-    scale = np.maximum(np.abs(lam_previous), np.finfo(float).tiny)[:, None]
-    distance = np.abs(lam_predicted[:, None] - lam_candidates[None, :]) / scale
-    return (1.0 - mac) + distance
 
 
 def track(eigen: Eigen) -> Tracked:
