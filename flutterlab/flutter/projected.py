@@ -58,8 +58,6 @@ from .sparse import RESIDUAL_TOLERANCE, backward_error, factorize
 #: alone does not make an accurate eigenvalue: it is relative to ||K_s||.)  Expansions
 #: converge linearly at a rate of about 1/30, so the eigenvalue is then good to ~1e-10.
 PROJECTED_STEP = 1e-9
-#: Backward error per DOF that round-off alone leaves (eps): n eps is as exact as a pair can be.
-ATTAINABLE_PER_DOF = float(np.finfo(float).eps)
 #: Expansions before the K is left to shift-invert Arnoldi.
 PROJECTED_ITERATIONS = 10
 #: A root whose step is more than this fraction of its previous one has stagnated.
@@ -227,9 +225,6 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     n_b = len(lam_predicted)
     previous_step = np.full(n_b, np.inf)
     shifts = [band_shift(lam_predicted[members]) for members in groups]
-    # a pair whose backward error is at round-off (n eps) is an eigenpair of Eq. (14) to working
-    # precision, however far it moved in the last expansion
-    attainable = ATTAINABLE_PER_DOF * projection.V.shape[0]
     for iteration in range(PROJECTED_ITERATIONS + 1):
         lam_all, Y = projection.roots()
         if lam_all.size < n_b:
@@ -240,20 +235,15 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         lam, y = lam_all[pick], Y[:, pick]
         X, R = projection.residuals(lam, y)
         eta = backward_error(projection.mats, projection.norms, lam, X, R)
-        # how far each root moved: to the nearest Ritz value of the last expansion, chosen or not,
-        # since within a cluster of nearly equal roots (identical spans) the matching may permute
-        # them, or pick another member of the cluster, from one expansion to the next: which
-        # member is "branch b" is a matter of labelling, and a member that was already there and
-        # stayed put has converged (measured against the chosen ones only, a 17-span deck fell
-        # back to Arnoldi at 8 of 50 K on one BLAS kernel and at none on three others)
+        # how far each root moved: to the nearest previous one, since within a cluster of nearly
+        # equal roots the matching may permute them from one expansion to the next
         step = (np.full(n_b, np.inf) if previous is None
                 else np.abs(lam[:, None] - previous[None, :]).min(axis=1) / np.abs(lam))
         # converged: satisfies Eq. (14) and stopped moving, or moves no less than in the last
         # expansion (stagnation at the attainable accuracy: a cluster of nearly equal roots of a
         # non-normal problem is sensitive to round-off far beyond PROJECTED_STEP)
         stagnant = step > STAGNATION * previous_step
-        exact = eta <= attainable
-        pending = ~((eta < RESIDUAL_TOLERANCE) & ((step < PROJECTED_STEP) | stagnant | exact))
+        pending = ~((eta < RESIDUAL_TOLERANCE) & ((step < PROJECTED_STEP) | stagnant))
         # a stagnant root's error may be several of its steps (a slow linear rate): say so,
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
