@@ -208,3 +208,26 @@ def test_failed_analyses_are_counted_apart_from_the_censored():
     assert s["no_flutter"] == pytest.approx(1 / 4)  # of the four analyses that ran
     assert np.isnan(s["mean"])
     assert s["mean_fluttering"] == pytest.approx(np.mean([45.0, 50.0, 60.0]))
+
+
+def test_a_study_and_a_monte_carlo_on_a_finite_element_model():
+    """Issue 24: studies ran only on modes.  On the eight-element airfoil with the Storebaelt
+    derivatives (the direct analysis, on a short K grid around its onset at K = 0.77) a study
+    gives each variant's own direct analysis, and a Monte Carlo's samples are direct analyses of
+    the perturbed tables (the reference: the same analysis called by hand)."""
+    from flutterlab.fem import Model
+    from flutterlab.flutter.direct import direct
+
+    d = FlutterDerivatives.from_csv(DATA / "derivatives" / "storebaelt_derivatives.csv")
+    model = Model.from_json(DATA / "models" / "cantilever_airfoil.json").with_derivatives(d)
+    K = np.linspace(0.6, 0.95, 6)
+    analysis = FlutterAnalysis(model, rho=1.25, K=K)
+    table = study(analysis, [{"damping": 0.0}, {"damping": 0.01}], client="serial", progress=False)
+    for row, damping in zip(table.itertuples(), (0.0, 0.01)):
+        assert row.U == direct(model, rho=1.25, K=K, damping=damping).critical.U
+    assert table.loc[1, "U"] > table.loc[0, "U"]
+    std = point_std(d, cov=0.02)
+    mc = monte_carlo(analysis, d, std, 2, seed=5, client="serial", progress=False)
+    for k, child in enumerate(np.random.SeedSequence(5).spawn(2)):
+        expected = direct(model.with_derivatives(perturbed(d, std, np.random.default_rng(child))), rho=1.25, K=K)
+        assert mc.samples.loc[k, "U"] == expected.critical.U
