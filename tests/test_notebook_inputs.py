@@ -95,6 +95,39 @@ def _table_1(results):
                                       ours.to_numpy(), 0.1), "table_1", results)
 
 
+def _stiffer_cantilever_direct(results):
+    """Notebook 02's direct row is the direct analysis of the given model, rho and damping."""
+    from flutterlab.fem import Model
+    from flutterlab.flutter.direct import direct
+
+    row = pd.read_csv(results / "cantilever_flutter.csv").set_index("analysis").loc["direct (all DOFs)"]
+    expected = direct(Model.from_json(DATA / "cantilever_stiffer.json"), rho=1.22, damping=0.005).critical
+    assert row["U_f"] == pytest.approx(expected.U, rel=1e-9)
+    assert row["omega_f"] == pytest.approx(expected.omega, rel=1e-9)
+
+
+def _lighter_three_span_onsets(results):
+    """Notebook 03's onsets are those of the direct analysis of the given model, grid and damping."""
+    import numpy as np
+
+    from flutterlab.fem import Model
+    from flutterlab.flutter.direct import direct
+
+    onsets = pd.read_csv(results / "three_span_onsets.csv")
+    result = direct(Model.from_json(DATA / "three_span_lighter.json"), rho=1.22, damping=0.01,
+                    K=np.geomspace(0.25, 4.0, 24), n_modes_for_damping=2)
+    assert len(onsets) == len(result.onsets)
+    np.testing.assert_allclose(onsets["U"], result.onsets["U"], rtol=1e-9)
+    assert list(onsets["mode"]) == list(result.onsets["mode"])
+
+
+#: Numbers checked on some of the runs: the notebook's parameters reach the analysis it reports.
+NUMBERS = {
+    "02 stiffer cantilever, other rho and damping": _stiffer_cantilever_direct,
+    "03 lighter deck, 1 % damping, other rho": _lighter_three_span_onsets,
+}
+
+
 @pytest.mark.parametrize("case", list(CASES))
 def test_notebook_runs_on_other_inputs(case, tmp_path):
     notebook, parameters, expected = CASES[case]
@@ -106,6 +139,8 @@ def test_notebook_runs_on_other_inputs(case, tmp_path):
     for name in expected:
         table = pd.read_csv(tmp_path / name, comment="#")
         assert len(table) > 0, f"{case}: {name} is empty"
+    if case in NUMBERS:
+        NUMBERS[case](tmp_path)
     if notebook != "99_summary":
         assert "remarks on the shipped data off" in text, f"{case}: compared with the paper on other inputs"
         written = {path.name for path in tmp_path.glob("table_*.csv")}
