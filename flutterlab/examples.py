@@ -432,9 +432,20 @@ def combination_table(modes, combinations, results) -> pd.DataFrame:
             "U_interp": np.nan if c is None else c.U_interp,
             "omega_interp": np.nan if c is None else c.omega_interp,
             "branch": "" if c is None else c.mode,
-            "outcome": "flutter" if c is not None else result.message,
+            "outcome": "flutter" if c is not None else _no_flutter_outcome(result),
         })
     return pd.DataFrame(rows)
+
+
+def _no_flutter_outcome(result) -> str:
+    """A table cell for an analysis without flutter: up to which speed every branch was searched
+    (``result.searched``; the full statement is ``result.message``)."""
+    searched = result.searched.dropna(subset=["U_max"]) if len(result.searched) else result.searched
+    if not len(searched):
+        return result.message
+    every, some = float(searched["U_max"].min()), float(searched["U_max"].max())
+    return (f"no flutter found: every branch searched up to {every:.4g} m/s"
+            + (f", some to {some:.4g}" if some > 1.001 * every else ""))
 
 
 # ----------------------------------------------------------------------------- derivatives

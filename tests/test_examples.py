@@ -242,7 +242,9 @@ def test_combination_table_states_no_flutter_in_words(full_bridge):
     table = examples.combination_table(full_bridge, combinations, results)
     assert list(table["modes"]) == ["3,2", "3,9"]
     none, some = table.iloc[0], table.iloc[1]
-    assert np.isnan(none["U_f"]) and none["outcome"].startswith("no branch becomes unstable for K in")
+    assert np.isnan(none["U_f"]) and none["outcome"].startswith("no flutter found: every branch searched up to")
+    reached = results["vertical only"].branches.groupby("branch")["U"].max().min()
+    assert f"up to {reached:.4g} m/s" in none["outcome"]
     assert some["outcome"] == "flutter" and some["U_f"] == results["vertical + torsional"].critical.U
 
 

@@ -305,3 +305,36 @@ def _onset_tolerance(critical):
     from flutterlab.flutter.onset import K_TOLERANCE
 
     return 2 * K_TOLERANCE / critical.K + 1e-12
+
+
+def test_no_flutter_says_what_each_branch_was_searched_at():
+    """Issue 23: a table that covers Ured 2-6 only searches the torsional branch of a section
+    whose flutter (64.4 m/s with the full Theodorsen set) lies beyond it.  The verdict must not
+    read "no flutter" up to the largest speed any branch reached: only up to the lowest of the
+    branches' highest speeds, which lies below the true onset, with the remedy."""
+    import re
+
+    import pandas as pd
+
+    from flutterlab import DERIVATIVE_NAMES
+
+    K = 2 * np.pi / np.linspace(2.0, 6.0, 9)
+    frame = pd.DataFrame(FlutterDerivatives.theodorsen().evaluate(K), columns=DERIVATIVE_NAMES)
+    frame.insert(0, "K", K)
+    truncated = FlutterDerivatives.from_frame(frame[["K", "H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4"]],
+                                              missing="zero")
+    # a lateral mode of high frequency (neutral: Theodorsen has no lateral derivatives) reaches
+    # the highest speeds at the table's lowest K, as the issue's higher branches did
+    section = dict(B=30.0, mass=2e4, inertia=2e6, omega_h=0.6, omega_alpha=1.6, omega_p=4.0)
+    true_onset = multimode(Modes.section(**section, derivatives=FlutterDerivatives.theodorsen())).critical.U
+    result = multimode(Modes.section(**section, derivatives=truncated))
+    assert result.critical is None
+    # each branch's speeds, read off its own rows of the branch table
+    highest = result.branches.groupby("branch")["U"].max()
+    match = re.search(r"flutter above ([0-9.]+) m/s is not excluded", result.message)
+    assert match, result.message
+    assert float(match.group(1)) == pytest.approx(highest.min(), rel=1e-3)
+    assert float(match.group(1)) < true_onset < highest.max()
+    assert "derivative table" in result.message
+    assert max(len(line) for line in result.message.splitlines()) < 130  # readable without scrolling
+    np.testing.assert_allclose(result.searched.set_index("branch")["U_max"], highest, rtol=1e-12)

@@ -16,7 +16,7 @@ import numpy as np
 from . import grid as grids
 from .eigen import sweep
 from .onset import interpolated_crossings, local_point, refine
-from .result import branch_table, critical_state, onset_table, summary_message
+from .result import branch_table, critical_state, onset_table, searched_ranges, summary_message
 from .tracking import track
 
 #: A damping ratio below this is numerically zero: a neutral branch must not produce
@@ -92,5 +92,6 @@ def run(problem, K, refine_grid: bool, names_of):
         "onsets": onset_table(crossings, names),
         "critical": critical,
         "K_searched": K_searched,
-        "message": summary_message(critical, crossings, tracked, problem.B_ref, K_searched),
+        "message": summary_message(critical, crossings, tracked, problem.B_ref, K_searched, names),
+        "searched": searched_ranges(tracked, problem.B_ref, names),
     }

@@ -503,4 +503,5 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
         participation = pd.DataFrame(columns=["mode", "label", "omega", "amplitude", "mass_weighted",
                                               "phase_deg", "energy_share"])
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
-                         out["K_searched"], out["message"], method="direct", aero=aero, problem=problem)
+                         out["K_searched"], out["message"], method="direct", aero=aero, problem=problem,
+                         searched=out["searched"])

@@ -178,7 +178,7 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     participation = _participation(modes, critical.vector) if critical is not None else _participation_empty()
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
                          out["K_searched"], out["message"], method="multimode", aero=aero, problem=problem,
-                         inputs={**context, "rho": rho, "damping": context["damping"]})
+                         inputs={**context, "rho": rho, "damping": context["damping"]}, searched=out["searched"])
 
 
 def _participation_empty():

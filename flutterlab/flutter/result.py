@@ -105,6 +105,9 @@ class FlutterResult:
     #: the air density and damping used and where they came from (``rho``, ``rho_source``,
     #: ``damping``, ``damping_source``; ``rho_file``/``damping_file`` when the caller overrode a file)
     inputs: dict = field(default_factory=dict)
+    #: the wind speeds each branch was searched at (:func:`searched_ranges`): branch, mode, U_min, U_max
+    searched: pd.DataFrame = field(default_factory=lambda: pd.DataFrame(columns=["branch", "mode", "U_min", "U_max"]),
+                                   repr=False, compare=False)
 
     @property
     def U_searched(self) -> tuple[float, float]:
@@ -133,8 +136,42 @@ class FlutterResult:
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
 
 
-def summary_message(critical, crossings, tracked, B_ref, K_searched) -> str:
-    """A plain statement of the outcome, with the range searched."""
+def searched_ranges(tracked, B_ref, names=None) -> pd.DataFrame:
+    """The wind speeds each branch was searched at: ``U = B omega_b(K) / K`` over the K solved.
+
+    One row per branch: ``branch``, ``mode``, ``U_min``, ``U_max`` (m/s).  A branch's onset can
+    only be found within its own range: a torsional branch of high frequency reaches the low K of
+    high speeds last, so a table that stops at a moderate reduced velocity searches it least far.
+    """
+    U = B_ref * tracked.omega / tracked.K[:, None]
+    rows = []
+    for b in range(U.shape[1]):
+        u = U[:, b][np.isfinite(U[:, b]) & (U[:, b] > 0)]
+        rows.append({"branch": b, "mode": names[b] if names is not None else "",
+                     "U_min": float(u.min()) if u.size else np.nan, "U_max": float(u.max()) if u.size else np.nan})
+    return pd.DataFrame(rows)
+
+
+def _no_flutter_verdict(where, ranges) -> str:
+    """'No flutter', and up to which speed that holds on every branch: the lowest of the branches'
+    highest searched speeds, on the branch that has it (``result.searched`` has them all)."""
+    ranges = ranges.dropna(subset=["U_min", "U_max"])
+    if ranges.empty:
+        return f"no branch becomes unstable for {where}"
+    limiting = ranges.loc[ranges["U_max"].idxmin()]
+    high = float(limiting["U_max"])
+    name = f"branch {int(limiting['branch'])}" + (f" ({limiting['mode']})" if limiting["mode"] else "")
+    if high >= 0.999 * float(ranges["U_max"].max()):
+        return f"no branch becomes unstable for {where}"
+    # on three lines, so that neither a console nor a notebook page has to scroll sideways
+    return (f"no branch becomes unstable for {where};\n"
+            f"  but each branch is searched at its own speeds, {name} from {limiting['U_min']:.4g} to "
+            f"{high:.4g} m/s only:\n  flutter above {high:.4g} m/s is not excluded (to search higher: a "
+            f"derivative table that reaches lower K,\n  or an explicit extrapolation)")
+
+
+def summary_message(critical, crossings, tracked, B_ref, K_searched, names=None) -> str:
+    """A plain statement of the outcome, with the range searched (per branch when nothing flutters)."""
     U = B_ref * tracked.omega / tracked.K[:, None]
     finite = U[np.isfinite(U) & (U > 0)]
     U_lo, U_hi = (finite.min(), finite.max()) if finite.size else (np.nan, np.nan)
@@ -151,4 +188,4 @@ def summary_message(critical, crossings, tracked, B_ref, K_searched) -> str:
         b = int(unstable[0])
         return (f"no onset found for {where}: branch {b} is already unstable at the lowest wind speed "
                 f"searched (U = {U[-1, b]:.4g} m/s at K = {tracked.K[-1]:.4g}); the onset lies below the range")
-    return f"no branch becomes unstable for {where}"
+    return _no_flutter_verdict(where, searched_ranges(tracked, B_ref, names))
