@@ -207,8 +207,8 @@ def parse_table(source: str, header_label: str, header: list, rows: list[Row],
     absent = [name for name in DERIVATIVE_NAMES if name not in series]
     if absent and missing == "error":
         raise DerivativeDataError(
-            f"{source}: derivative(s) {', '.join(absent)} absent from the table; pass missing='zero' to "
-            f"take them as zero"
+            f"{source}: derivative(s) {', '.join(absent)} absent from the table; to take them as zero, pass "
+            f"missing='zero' (command line: --missing zero)"
         )
     return abscissa, series, absent
 

@@ -36,19 +36,54 @@ def _structure_arguments(parser):
     parser.add_argument("--damping", metavar="RATIO",
                         help="modal damping ratio, or one per mode comma-separated (default: the file's "
                              "'damping_ratio', else 0; for a model: Rayleigh through modes 1 and 2)")
+    _derivative_arguments(parser)
+    parser.add_argument("--K", metavar="KMIN,KMAX[,N]",
+                        help="reduced frequencies K = B omega / U searched: a geometric grid of N points "
+                             "(default 41) from KMIN to KMAX (default: the derivative table's range)")
+
+
+def _derivative_arguments(parser):
+    parser.add_argument("--missing", choices=("error", "zero"), default="error",
+                        help="derivative columns absent from the table: refuse the table (error, the default) "
+                             "or take them as zero (zero: e.g. a table of the 8 usual H1-H4, A1-A4)")
+    parser.add_argument("--extrapolate", choices=("raise", "hold", "linear"), default="raise",
+                        help="beyond the table's measured K: refuse (raise, the default), hold the end values "
+                             "(hold) or continue the end slopes (linear)")
+
+
+EXAMPLES = """examples:
+  flutterlab flutter --modes data/modes/full_bridge_modes.json --derivatives data/derivatives/bb3_derivatives.csv
+  flutterlab flutter --section data/modes/section_model.json --derivatives data/derivatives/storebaelt_derivatives.csv --K 0.2,2,60
+  flutterlab flutter --modes my_modes.json --derivatives eight_derivatives.csv --missing zero --use V-S-1,T-S-1 --out run/
+  flutterlab flutter --model data/models/cantilever_airfoil.json --damping 0.005
+  flutterlab check data/derivatives/bb3_derivatives.csv data/modes/full_bridge_modes.json
+  flutterlab report --modes data/modes/full_bridge_modes.json --derivatives data/derivatives/bb3_derivatives.csv -o report.html
+"""
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="flutterlab", description=__doc__.split("\n\n")[0])
+    from . import __version__
+
+    parser = argparse.ArgumentParser(prog="flutterlab", description=__doc__.split("\n\n")[0], epilog=EXAMPLES,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"flutterlab {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    flutter = commands.add_parser("flutter", help="flutter analysis: print the critical state and the onsets")
+    def command(name, help, example):
+        return commands.add_parser(name, help=help, description=help, epilog=f"example:\n  {example}",
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+    flutter = command("flutter", "flutter analysis: print the critical state and the onsets",
+                      "flutterlab flutter --modes data/modes/full_bridge_modes.json "
+                      "--derivatives data/derivatives/bb3_derivatives.csv --out run/")
     _structure_arguments(flutter)
     flutter.add_argument("--out", metavar="DIR",
                          help="write branches.csv, onsets.csv, participation.csv and v-g.png here")
     flutter.set_defaults(run=run_flutter)
 
-    report = commands.add_parser("report", help="a self-contained HTML flutter report (executes a notebook)")
+    report = command("report", "a self-contained HTML flutter report (executes a notebook)",
+                     "flutterlab report --modes data/modes/full_bridge_modes.json "
+                     "--derivatives data/derivatives/bb3_derivatives.csv -o report.html")
     _structure_arguments(report)
     report.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the HTML page to write")
     report.add_argument("--title", default="", help="title of the report (default: from the inputs)")
@@ -58,8 +93,10 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--quiet", action="store_true", help="no progress bar")
     report.set_defaults(run=run_report)
 
-    check = commands.add_parser("check", help="read input files and say what they hold, or what is wrong")
+    check = command("check", "read input files and say what they hold, or what is wrong",
+                    "flutterlab check data/derivatives/bb3_derivatives.csv data/modes/full_bridge_modes.json")
     check.add_argument("files", nargs="+", metavar="FILE", help="derivative table (.csv), modes, section or model (.json)")
+    _derivative_arguments(check)
     check.set_defaults(run=run_check)
     return parser
 
@@ -68,14 +105,14 @@ def _inputs(args):
     from .workflow import read_inputs
 
     return read_inputs(modes_file=args.modes, section_file=args.section, model_file=args.model,
-                       derivatives_file=args.derivatives)
+                       derivatives_file=args.derivatives, missing=args.missing, extrapolate=args.extrapolate)
 
 
 def run_flutter(args) -> int:
     from .workflow import analyse, describe_inputs, describe_result, write_outputs
 
     inputs = _inputs(args)
-    result = analyse(inputs, use=args.use, rho=args.rho, damping=args.damping)
+    result = analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K)
     print("\n".join(describe_inputs(inputs, result)))
     print("\n".join(describe_result(result)))
     if args.out:
@@ -93,6 +130,7 @@ def run_report(args) -> int:
 
     path = write_report(modes_file=args.modes, section_file=args.section, model_file=args.model,
                         derivatives_file=args.derivatives, use=args.use, rho=args.rho, damping=args.damping,
+                        missing=args.missing, extrapolate=args.extrapolate, K=args.K,
                         output=args.output, title=args.title, notebook=args.notebook, results_dir=args.out,
                         show_code=args.show_code, progress=not args.quiet)
     print(f"wrote {path}")
@@ -106,7 +144,7 @@ def run_check(args) -> int:
     status = 0
     for name in args.files:
         try:
-            print("\n".join(check_file(name)))
+            print("\n".join(check_file(name, missing=args.missing, extrapolate=args.extrapolate)))
         except (FlutterlabError, OSError, ValueError) as error:
             print(f"{name}: INVALID: {_message(error)}")
             status = EXIT_BAD_INPUT

@@ -66,7 +66,7 @@ def _drop_remote_scripts(html: str) -> str:
 
 def write_report(*, output, modes_file=None, section_file=None, model_file=None, derivatives_file=None,
                  use=None, rho=None, damping=None, title="", notebook=None, results_dir=None,
-                 show_code=False, progress=True) -> Path:
+                 show_code=False, progress=True, missing="error", extrapolate="raise", K=None) -> Path:
     """Execute the template on these inputs and write the HTML page ``output``; returns its path.
 
     Paths are relative to the current directory.  The inputs are read once here first, so
@@ -77,12 +77,16 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
 
     from .workflow import read_inputs
 
+    from .workflow import parse_K
+
     read_inputs(modes_file=modes_file, section_file=section_file, model_file=model_file,
-                derivatives_file=derivatives_file)
+                derivatives_file=derivatives_file, missing=missing, extrapolate=extrapolate)
+    parse_K(K)  # a bad grid fails here, before a kernel starts
     output = Path(output).resolve()
     parameters = {"modes_file": modes_file or "", "section_file": section_file or "",
                   "model_file": model_file or "", "derivatives_file": derivatives_file or "",
-                  "use": use or "", "rho": rho, "damping": damping, "title": title or ""}
+                  "use": use or "", "rho": rho, "damping": damping, "title": title or "",
+                  "missing": missing, "extrapolate": extrapolate, "K": K or ""}
     with tempfile.TemporaryDirectory(prefix="flutterlab-report-") as scratch:
         scratch = Path(scratch)
         parameters["results_dir"] = str(Path(results_dir).resolve()) if results_dir else ""

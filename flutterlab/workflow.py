@@ -61,20 +61,47 @@ def parse_damping(text):
     return values[0] if len(values) == 1 else values
 
 
-def _derivatives(path):
+def _derivatives(path, missing="error", extrapolate="raise"):
     from .derivatives import FlutterDerivatives
 
     if path is None:
         return None
-    return FlutterDerivatives.from_csv(path)
+    return FlutterDerivatives.from_csv(path, missing=missing, extrapolate=extrapolate)
+
+
+def parse_K(text):
+    """``"0.2,2.5"`` or ``"0.2,2.5,60"`` (K_min, K_max and the number of points, geometric; 41 by
+    default) -> the grid; None or "" -> None (the solver's own default grid)."""
+    import numpy as np  # here, not at the top: `flutterlab check` starts without numpy's import time
+
+    if text is None or (isinstance(text, str) and not text.strip()):
+        return None
+    if not isinstance(text, str):
+        return np.asarray(text, dtype=float)
+    try:
+        values = [float(item) for item in text.split(",")]
+    except ValueError:
+        values = []
+    count = int(values[2]) if len(values) == 3 and float(values[2]).is_integer() else None
+    if len(values) not in (2, 3) or (len(values) == 3 and (count is None or count < 2)) or \
+            not (0 < values[0] < values[1] and np.isfinite(values[1])):
+        raise AnalysisInputError(f"K {text!r}: give K_MIN,K_MAX or K_MIN,K_MAX,N with 0 < K_MIN < K_MAX and N >= 2 "
+                                 "(reduced frequencies K = B omega / U, geometric grid)")
+    return np.geomspace(values[0], values[1], count or DEFAULT_K_POINTS)
+
+
+#: Points of a K grid given by its range only.
+DEFAULT_K_POINTS = 41
 
 
 def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives_file=None,
-                n_modes: int | None = None) -> Inputs:
+                n_modes: int | None = None, missing="error", extrapolate="raise") -> Inputs:
     """Read exactly one structure and its derivatives; errors name the file.
 
     For a model, ``n_modes`` natural modes are computed into ``Inputs.modes`` (for a
     table of them); by default none, since the direct analysis computes its own.
+    ``missing`` and ``extrapolate`` are those of :meth:`FlutterDerivatives.from_csv`: absent
+    derivative columns refused or taken as zero, and the rule beyond the measured K.
     """
     given = {kind: value for kind, value in (("modes", modes_file), ("section", section_file),
                                               ("model", model_file)) if value}
@@ -83,7 +110,7 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
                                  + (f" (got {', '.join(given)})" if given else ""))
     (kind, path), = given.items()
     path = Path(path)
-    derivatives = _derivatives(derivatives_file)
+    derivatives = _derivatives(derivatives_file, missing, extrapolate)
     dpath = Path(derivatives_file) if derivatives_file else None
     if kind == "model":
         from .fem import modal
@@ -108,16 +135,17 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
     return Inputs(kind, path, derivatives, dpath, modes=read(path, derivatives))
 
 
-def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 30):
-    """The flutter analysis of ``inputs``: :func:`multimode` over ``use`` or, for a model, :func:`direct`."""
+def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 30, K=None):
+    """The flutter analysis of ``inputs``: :func:`multimode` over ``use`` or, for a model, :func:`direct`;
+    ``K`` a grid of reduced frequencies (or its text, :func:`parse_K`), None for the solver's own."""
     # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
     # lazy attribute `direct` is that module, not the function
     from .flutter.direct import direct
     from .flutter.multimode import multimode
 
-    use, damping = parse_use(use), parse_damping(damping)
+    use, damping, K = parse_use(use), parse_damping(damping), parse_K(K)
     if inputs.kind != "model":
-        return multimode(inputs.modes, use=use, rho=rho, damping=damping)
+        return multimode(inputs.modes, use=use, rho=rho, damping=damping, K=K)
     if use is not None:
         raise AnalysisInputError("a mode selection applies to modes and section files, not to a direct analysis "
                                  "of a model (every DOF takes part)")
@@ -125,7 +153,7 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     for name, value in (("rho", rho), ("damping", damping)):
         context[name] = MODEL_DEFAULTS[name] if value is None else value
         context[f"{name}_source"] = "default" if value is None else "caller"
-    result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches)
+    result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches, K=K)
     result.inputs = context
     return result
 
@@ -211,11 +239,12 @@ def write_outputs(result, directory) -> list[Path]:
     return written
 
 
-def check_file(path) -> list[str]:
-    """What a derivative table (.csv), a modes, section or model file (.json) holds, as plain lines."""
+def check_file(path, missing="error", extrapolate="raise") -> list[str]:
+    """What a derivative table (.csv), a modes, section or model file (.json) holds, as plain lines
+    (a table read with ``missing`` and ``extrapolate`` as :meth:`FlutterDerivatives.from_csv`)."""
     path = Path(path)
     if path.suffix.lower() == ".csv":
-        return _check_derivatives(path)
+        return _check_derivatives(path, missing, extrapolate)
     if path.suffix.lower() != ".json":
         raise FlutterlabError(f"{path}: give a derivative table (.csv) or a modes, section or model file (.json)")
     data = _json_object(path)
@@ -244,13 +273,13 @@ def _json_object(path) -> dict:
     return data
 
 
-def _check_derivatives(path) -> list[str]:
+def _check_derivatives(path, missing="error", extrapolate="raise") -> list[str]:
     import numpy as np
 
     from .conventions import DERIVATIVE_NAMES
     from .derivatives import FlutterDerivatives
 
-    fd = FlutterDerivatives.from_csv(path)
+    fd = FlutterDerivatives.from_csv(path, missing=missing, extrapolate=extrapolate)
     lo, hi = fd.K_range
     points = {name: len(fd.measured(name)[0]) for name in DERIVATIVE_NAMES}
     measured = [f"{name} ({n})" for name, n in points.items() if n]

@@ -173,3 +173,102 @@ def test_what_out_writes_is_the_analysis(tmp_path, capsys):
         for column in numeric:
             np.testing.assert_allclose(written[column].to_numpy(dtype=float), frame[column].to_numpy(dtype=float),
                                        rtol=1e-9, atol=1e-12, err_msg=f"{name}.csv, {column}")
+
+
+# --- issue 23: what the library lets a user choose, the command line lets them choose too -----------
+
+def _eight_derivatives(tmp_path):
+    """The Storebaelt table cut to the 8 usual derivatives, the most common wind-tunnel output."""
+    import pandas as pd
+
+    lines = [line for line in STOREBAELT.read_text(encoding="utf-8").splitlines() if not line.startswith("#")]
+    from io import StringIO
+
+    frame = pd.read_csv(StringIO("\n".join(lines)))
+    keep = [frame.columns[0]] + ["H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4"]
+    path = tmp_path / "eight.csv"
+    frame[keep].to_csv(path, index=False)
+    return path
+
+
+def test_a_table_of_eight_derivatives_with_missing_zero(tmp_path, capsys):
+    eight = _eight_derivatives(tmp_path)
+    status, _, err = run(["flutter", "--modes", MODES, "--derivatives", eight], capsys)
+    assert status == 1 and "--missing zero" in err  # the hint names the option that exists
+    status, out, err = run(["flutter", "--modes", MODES, "--derivatives", eight, "--missing", "zero"], capsys)
+    assert status == 0, err
+    expected = multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(eight, missing="zero"))).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    status, out, _ = run(["check", eight, "--missing", "zero"], capsys)
+    assert status == 0 and "INVALID" not in out
+
+
+def test_the_K_grid_and_the_extrapolation_rule_reach_the_analysis(capsys):
+    import numpy as np
+
+    d = FlutterDerivatives.from_csv(STOREBAELT)
+    lo, hi = d.K_range
+    status, out, err = run(["flutter", "--section", SECTION, "--derivatives", STOREBAELT,
+                            "--K", f"{float(lo)!r},{float(hi)!r},30"], capsys)
+    assert status == 0, err
+    K = np.geomspace(lo, hi, 30)
+    expected = multimode(Modes.section_from_json(SECTION, d), K=K).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    # beyond the table: refused by default, held with --extrapolate hold
+    wide = f"{0.5 * float(lo)!r},{float(hi)!r}"
+    status, _, err = run(["flutter", "--section", SECTION, "--derivatives", STOREBAELT, "--K", wide], capsys)
+    assert status == 1 and "--extrapolate hold" in err
+    status, out, err = run(["flutter", "--section", SECTION, "--derivatives", STOREBAELT, "--K", wide,
+                            "--extrapolate", "hold"], capsys)
+    assert status == 0, err
+    held = FlutterDerivatives.from_csv(STOREBAELT, extrapolate="hold")
+    expected = multimode(Modes.section_from_json(SECTION, held), K=np.geomspace(0.5 * lo, hi, 41)).critical
+    assert printed_U(out) == pytest.approx(expected.U, rel=1e-5)
+    status, _, err = run(["flutter", "--section", SECTION, "--derivatives", STOREBAELT, "--K", "2,1"], capsys)
+    assert status == 1 and "K_MIN" in err
+
+
+def test_version_and_examples_in_the_help(capsys):
+    from flutterlab import __version__
+
+    with pytest.raises(SystemExit):
+        main(["--version"])
+    assert __version__ in capsys.readouterr().out
+    for command in ("flutter", "report", "check"):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        assert f"flutterlab {command} " in capsys.readouterr().out.split("example:")[1]
+
+
+def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):
+    """The hints of the two errors the issue found: each names something a user can give."""
+    import inspect
+
+    from flutterlab.cli import build_parser
+    from flutterlab.modes import Modes as ModesClass
+    from flutterlab.modes.io import DECK_SAMPLES_KEYS
+
+    options = {option for action in build_parser()._subparsers._group_actions[0].choices["flutter"]._actions
+               for option in action.option_strings}
+    status, _, err = run(["flutter", "--modes", MODES, "--derivatives", _eight_derivatives(tmp_path)], capsys)
+    named = set(re.findall(r"--[a-z-]+", err))
+    assert named and named <= options, named - options
+    # the stations out of order: the hint's deck_axis is a key of the modes file and a keyword
+    data = json.loads(MODES.read_text(encoding="utf-8"))
+    data["deck_nodes"][1], data["deck_nodes"][2] = data["deck_nodes"][2], data["deck_nodes"][1]
+    for mode in data["modes"]:
+        for name in ("h", "p", "alpha"):
+            mode[name][1], mode[name][2] = mode[name][2], mode[name][1]
+    swapped = tmp_path / "swapped.json"
+    swapped.write_text(json.dumps(data), encoding="utf-8")
+    status, _, err = run(["flutter", "--modes", swapped, "--derivatives", BB3], capsys)
+    assert status == 1 and "deck_axis" in err
+    assert "deck_axis" in DECK_SAMPLES_KEYS and "deck_axis" in inspect.signature(ModesClass.from_deck_samples).parameters
+    # and following the hint works: the file with a deck axis reads and gives the original's result
+    x = [node["x"] for node in data["deck_nodes"]]
+    data["deck_axis"] = [1.0, 0.0, 0.0] if x[-1] > x[0] else [-1.0, 0.0, 0.0]
+    swapped.write_text(json.dumps(data), encoding="utf-8")
+    status, out, err = run(["flutter", "--modes", swapped, "--derivatives", BB3], capsys)
+    assert status == 0, err
+    assert printed_U(out) == pytest.approx(multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3))).critical.U,
+                                           abs=5e-5)

@@ -160,5 +160,6 @@ def within_measured_range(terms, K: np.ndarray, B_ref: float) -> None:
                 f"the K grid [{K.min():.6g}, {K.max():.6g}] (deck width {term.B:g} m: "
                 f"[{K.min() * scale:.6g}, {K.max() * scale:.6g}]) leaves the measured range of the "
                 f"flutter derivatives [{lo * scale:.6g}, {hi * scale:.6g}] "
-                f"(in the analysis' K: [{lo:.6g}, {hi:.6g}]); narrow K or choose an extrapolation policy"
+                f"(in the analysis' K: [{lo:.6g}, {hi:.6g}]); narrow K or choose an extrapolation policy "
+                f"(FlutterDerivatives.from_csv(..., extrapolate='hold' or 'linear'); command line: --extrapolate hold)"
             )

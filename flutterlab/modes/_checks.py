@@ -108,7 +108,9 @@ def _in_deck_order(points: np.ndarray, where: str, node_ids=None) -> None:
         kind, names = ("nodes", [ids[j] for j in (k - 1, k, k + 1)]) if ids else ("stations", [k - 1, k, k + 1])
         raise ModesDataError(
             f"{where}: the stations are not in deck order: the line through {kind} {names[0]}, {names[1]} and "
-            f"{names[2]} turns back at {kind[:-1]} {names[1]}; list them along the deck, or give deck_axis to sort them"
+            f"{names[2]} turns back at {kind[:-1]} {names[1]}; list them along the deck, or give deck_axis (three "
+            f"numbers, the direction of the deck: a key of the modes file, or Modes.from_deck_samples(deck_axis=...)) "
+            f"to sort them"
         )
 
 

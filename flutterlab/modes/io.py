@@ -11,7 +11,8 @@ from .shapes import COMPONENTS
 
 
 #: Keys of a modes-at-deck-nodes file, of its entries, and of a section-model file (data/modes/README.md).
-DECK_SAMPLES_KEYS = {"description", "notes", "units", "B", "rho", "damping_ratio", "deck_nodes", "modes", "labels"}
+DECK_SAMPLES_KEYS = {"description", "notes", "units", "B", "rho", "damping_ratio", "deck_nodes", "modes", "labels",
+                     "deck_axis"}
 DECK_NODE_KEYS = {"id", "x", "y", "z"}
 MODE_KEYS = {"mode", "omega", "generalized_mass", "h", "p", "alpha"}
 SECTION_MODEL_KEYS = {"description", "notes", "units", "B", "rho", "damping_ratio", "mass", "omega"}
@@ -136,8 +137,9 @@ def read_deck_samples(path) -> tuple[str, dict]:
     labels = data.get("labels")
     if labels is not None and not (isinstance(labels, list) and all(isinstance(x, str) for x in labels)):
         raise ModesDataError(f"{where}: labels must be a list of strings, one per mode")
+    deck_axis = data.get("deck_axis")  # three numbers: sort the stations along it (checked by the reader)
     fields = dict(omega=omega, generalized_mass=generalized_mass, B=B, xyz=xyz, node_ids=node_ids,
-                  labels=labels, metadata=_metadata(data, path),
+                  labels=labels, metadata=_metadata(data, path), deck_axis=deck_axis,
                   **{name: np.column_stack(columns[name]) for name in COMPONENTS})
     return where, fields
 
