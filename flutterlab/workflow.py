@@ -192,7 +192,24 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
             if name in result.inputs:
                 label = "air density rho" if name == "rho" else "damping ratio"
                 lines.append(f"{label} = {_value(result.inputs[name])}{unit} ({result.inputs[name + '_source']})")
+    if result is not None and len(result.modal_damping):
+        lines.append(_damping_line(result))
     return lines
+
+
+#: Modes whose damping ratio the console lists (the table in result.modal_damping has them all).
+DAMPING_SHOWN = 8
+
+
+def _damping_line(result) -> str:
+    """The damping each mode actually gets, in percent: the Rayleigh ratios of a direct analysis
+    differ from the one ratio given everywhere but at the two modes they are fitted to."""
+    table = result.modal_damping
+    shown = table.head(DAMPING_SHOWN)
+    items = ", ".join(f"{row.mode} {row.label} {100 * row.damping_ratio:.3g} %" for row in shown.itertuples())
+    more = f", ... ({len(table)} modes)" if len(table) > len(shown) else ""
+    what = "Rayleigh damping, per mode" if result.method == "direct" else "damping ratio per mode"
+    return f"{what}: {items}{more}"
 
 
 def describe_result(result, max_onsets: int = 6) -> list[str]:

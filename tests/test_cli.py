@@ -272,3 +272,23 @@ def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):
     assert status == 0, err
     assert printed_U(out) == pytest.approx(multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3))).critical.U,
                                            abs=5e-5)
+
+
+def test_the_damping_each_mode_actually_gets_is_printed(capsys):
+    """Issue 23: "damping ratio = 0.005" for a model hid that Rayleigh damping through modes 1 and 2
+    gives the other modes more.  The per-mode ratios printed are a0 / (2 w) + a1 w / 2 of the
+    model's natural frequencies, with (a0, a1) solved here from the two fitted modes."""
+    import numpy as np
+
+    from flutterlab.fem import modal
+
+    status, out, err = run(["flutter", "--model", AIRFOIL, "--damping", "0.005"], capsys)
+    assert status == 0, err
+    line = next(line for line in out.splitlines() if line.startswith("Rayleigh damping, per mode:"))
+    printed = {int(n): float(x) for n, x in re.findall(r"(\d+) [A-Z]-\d+ ([0-9.]+) %", line)}
+    omega = modal(read_model(AIRFOIL), 8).omega
+    a0, a1 = np.linalg.solve([[1 / (2 * omega[0]), omega[0] / 2], [1 / (2 * omega[1]), omega[1] / 2]], [0.005, 0.005])
+    for number, percent in printed.items():
+        expected = 100 * (a0 / (2 * omega[number - 1]) + a1 * omega[number - 1] / 2)
+        assert percent == pytest.approx(expected, rel=5e-3)  # printed to 3 significant digits
+    assert len(printed) >= 6 and printed[3] > 0.9  # V-2 gets almost twice the ratio given

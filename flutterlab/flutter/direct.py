@@ -35,7 +35,7 @@ from .eigen import OVERDAMPED_RATIO, Eigen, companion_roots, newton_eigenpair
 from .matching import select_continuing
 from .sparse import RESIDUAL_TOLERANCE, SolverError, SparsePencil, backward_error, error_estimate, shift_invert
 from .grid import coarse_grid, default_range
-from .result import FlutterResult
+from .result import FlutterResult, modal_damping_table
 
 #: Modes computed to name the branches and to measure participation.
 NAMING_MODES = 30
@@ -502,6 +502,9 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     else:
         participation = pd.DataFrame(columns=["mode", "label", "omega", "amplitude", "mass_weighted",
                                               "phase_deg", "energy_share"])
+    a0, a1 = problem.rayleigh
+    with np.errstate(divide="ignore"):
+        ratios = a0 / (2 * modes.omega) + a1 * modes.omega / 2
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
                          out["K_searched"], out["message"], method="direct", aero=aero, problem=problem,
-                         searched=out["searched"])
+                         searched=out["searched"], modal_damping=modal_damping_table(modes.labels, modes.omega, ratios))

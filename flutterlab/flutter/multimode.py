@@ -23,7 +23,7 @@ from .. import _validate
 from . import inputs
 from .analysis import run
 from .grid import coarse_grid, default_range
-from .result import FlutterResult
+from .result import FlutterResult, modal_damping_table
 
 
 class ModalProblem:
@@ -178,7 +178,8 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     participation = _participation(modes, critical.vector) if critical is not None else _participation_empty()
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
                          out["K_searched"], out["message"], method="multimode", aero=aero, problem=problem,
-                         inputs={**context, "rho": rho, "damping": context["damping"]}, searched=out["searched"])
+                         inputs={**context, "rho": rho, "damping": context["damping"]}, searched=out["searched"],
+                         modal_damping=modal_damping_table(modes.labels, omega, xi))
 
 
 def _participation_empty():

@@ -105,6 +105,10 @@ class FlutterResult:
     #: the air density and damping used and where they came from (``rho``, ``rho_source``,
     #: ``damping``, ``damping_source``; ``rho_file``/``damping_file`` when the caller overrode a file)
     inputs: dict = field(default_factory=dict)
+    #: the structural damping each mode actually got (:func:`modal_damping_table`): the ratios given,
+    #: or, for a direct analysis, the Rayleigh ratios a0 / (2 omega) + a1 omega / 2 of its modes
+    modal_damping: pd.DataFrame = field(default_factory=lambda: pd.DataFrame(columns=["mode", "label", "omega", "damping_ratio"]),
+                                        repr=False, compare=False)
     #: the wind speeds each branch was searched at (:func:`searched_ranges`): branch, mode, U_min, U_max
     searched: pd.DataFrame = field(default_factory=lambda: pd.DataFrame(columns=["branch", "mode", "U_min", "U_max"]),
                                    repr=False, compare=False)
@@ -134,6 +138,13 @@ class FlutterResult:
 
     def __repr__(self):
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
+
+
+def modal_damping_table(labels, omega, damping_ratio) -> pd.DataFrame:
+    """One row per mode, numbered from 1: label, omega (rad/s), the damping ratio it gets (-)."""
+    omega = np.asarray(omega, dtype=float)
+    return pd.DataFrame({"mode": np.arange(1, omega.size + 1), "label": list(labels), "omega": omega,
+                         "damping_ratio": np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)})
 
 
 def searched_ranges(tracked, B_ref, names=None) -> pd.DataFrame:
