@@ -16,6 +16,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
+
+from .errors import FlutterlabWarning
 
 EXIT_BAD_INPUT = 1
 
@@ -37,6 +40,9 @@ def _structure_arguments(parser):
                         help="modal damping ratio, or one per mode comma-separated (default: the file's "
                              "'damping_ratio', else 0; for a model: Rayleigh through modes 1 and 2)")
     _derivative_arguments(parser)
+    parser.add_argument("--strict", action="store_true",
+                        help="treat the plausibility warnings (deck width, mass and inertia ratios, lowest "
+                             "frequency, air density) as errors")
     parser.add_argument("--K", metavar="KMIN,KMAX[,N]",
                         help="reduced frequencies K = B omega / U searched: a geometric grid of N points "
                              "(default 41) from KMIN to KMAX (default: the derivative table's range)")
@@ -130,7 +136,7 @@ def run_report(args) -> int:
 
     path = write_report(modes_file=args.modes, section_file=args.section, model_file=args.model,
                         derivatives_file=args.derivatives, use=args.use, rho=args.rho, damping=args.damping,
-                        missing=args.missing, extrapolate=args.extrapolate, K=args.K,
+                        missing=args.missing, extrapolate=args.extrapolate, K=args.K, strict=args.strict,
                         output=args.output, title=args.title, notebook=args.notebook, results_dir=args.out,
                         show_code=args.show_code, progress=not args.quiet)
     print(f"wrote {path}")
@@ -161,13 +167,27 @@ def main(argv=None) -> int:
     """Entry point of the ``flutterlab`` console script and of ``python -m flutterlab``."""
     args = build_parser().parse_args(argv)
     try:
-        return args.run(args)
+        with warnings.catch_warnings():
+            _show_warnings_plainly()
+            if getattr(args, "strict", False):
+                warnings.simplefilter("error", FlutterlabWarning)
+            return args.run(args)
     except BrokenPipeError:  # output piped into `head`: not an error of the run
         sys.stderr.close()
         return 0
-    except (ValueError, OSError) as error:  # FlutterlabError is a ValueError: bad input, not a bug
+    except (ValueError, OSError, UserWarning) as error:  # FlutterlabError is a ValueError: bad input, not a bug;
+        # a FlutterlabWarning (a UserWarning) arrives here as an exception under --strict
         print(f"flutterlab {args.command}: error: {_message(error)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def _show_warnings_plainly():
+    """A warning on the console is one line, 'flutterlab: warning: ...', without the Python file and
+    line that raised it (they mean nothing to a user of the command)."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"flutterlab: warning: {message}", file=sys.stderr if file is None else file)
+
+    warnings.showwarning = show
 
 
 if __name__ == "__main__":

@@ -66,7 +66,8 @@ def _drop_remote_scripts(html: str) -> str:
 
 def write_report(*, output, modes_file=None, section_file=None, model_file=None, derivatives_file=None,
                  use=None, rho=None, damping=None, title="", notebook=None, results_dir=None,
-                 show_code=False, progress=True, missing="error", extrapolate="raise", K=None) -> Path:
+                 show_code=False, progress=True, missing="error", extrapolate="raise", K=None,
+                 strict=False) -> Path:
     """Execute the template on these inputs and write the HTML page ``output``; returns its path.
 
     Paths are relative to the current directory.  The inputs are read once here first, so
@@ -86,7 +87,7 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
     parameters = {"modes_file": modes_file or "", "section_file": section_file or "",
                   "model_file": model_file or "", "derivatives_file": derivatives_file or "",
                   "use": use or "", "rho": rho, "damping": damping, "title": title or "",
-                  "missing": missing, "extrapolate": extrapolate, "K": K or ""}
+                  "missing": missing, "extrapolate": extrapolate, "K": K or "", "strict": bool(strict)}
     with tempfile.TemporaryDirectory(prefix="flutterlab-report-") as scratch:
         scratch = Path(scratch)
         parameters["results_dir"] = str(Path(results_dir).resolve()) if results_dir else ""

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
-from . import inputs, projected
+from . import inputs, plausibility, projected
 from .analysis import ERROR_SAFETY, run
 from .eigen import OVERDAMPED_RATIO, Eigen, companion_roots, newton_eigenpair
 from .matching import select_continuing
@@ -453,6 +453,7 @@ def _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, s
     wanted = massive if n_branches is None else min(massive, max(n_naming, n_branches) + EXTRA_MODES)
     omega, shapes = natural_modes(asm, wanted)
     modes = Modes.from_assembly(asm, omega[:n_naming], shapes[:, :n_naming], B_ref=B_ref)
+    plausibility.check_modes(modes, rho, "direct")
     rayleigh = _rayleigh(model, damping, n_modes_for_damping, modes)
     with np.errstate(divide="ignore"):
         xi = rayleigh[0] / (2 * omega) + rayleigh[1] * omega / 2

@@ -23,6 +23,7 @@ from .. import _validate
 from . import inputs
 from .analysis import run
 from .grid import coarse_grid, default_range
+from . import plausibility
 from .result import FlutterResult, modal_damping_table
 
 
@@ -162,6 +163,7 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     rho = _checked(inputs.air_density, context, "rho")
     aero = inputs.aero_kind(aero)
     modes = _select(modes, use)
+    plausibility.check_modes(modes, rho, "multimode")
     omega = np.asarray(modes.omega, dtype=float)
     xi = _checked(inputs.damping_ratios, context, "damping", len(omega))
     terms = inputs.aero_terms_present(modes.aero_terms(aero), "the modes' structure")
