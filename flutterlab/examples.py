@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from . import _validate
 from . import report
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError, FlutterlabError, ModeSelectionError
@@ -64,7 +65,7 @@ def onsets_against_damping(analyses, dampings) -> pd.DataFrame:
     """
     dampings = np.asarray(dampings, dtype=float)
     if dampings.ndim != 1 or dampings.size == 0 or np.any(~np.isfinite(dampings)) or np.any(dampings < 0):
-        raise AnalysisInputError(f"onsets_against_damping: damping ratios must be finite and >= 0, got {dampings!r}")
+        raise AnalysisInputError(f"onsets_against_damping: damping ratios must be finite and >= 0, got {_validate.show(dampings)}")
     rows = []
     for xi in dampings:
         row = {"damping %": 100 * xi}
@@ -86,7 +87,7 @@ def solve_for_speed(analysis, U_target, bracket, xtol=1e-6):
     def miss(x):
         U = _onset(analysis(x))[0]
         if not np.isfinite(U):
-            raise AnalysisInputError(f"solve_for_speed: no flutter at parameter {x!r}; narrow the bracket {bracket}")
+            raise AnalysisInputError(f"solve_for_speed: no flutter at parameter {_validate.show(x)}; narrow the bracket {bracket}")
         return U - U_target
 
     low, high = bracket
@@ -161,7 +162,7 @@ def torsion_frequencies(GJ, I_m, L, n_modes, n_elements=None, mass="continuum") 
     """
     for name, value in (("GJ", GJ), ("I_m", I_m), ("L", L)):
         if not (np.isfinite(value) and value > 0):
-            raise AnalysisInputError(f"torsion_frequencies: {name} must be positive, got {value!r}")
+            raise AnalysisInputError(f"torsion_frequencies: {name} must be positive, got {_validate.show(value)}")
     if mass not in TORSION_MASS_MODELS:
         raise AnalysisInputError(f"torsion_frequencies: mass={mass!r}; choose one of {list(TORSION_MASS_MODELS)}")
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):

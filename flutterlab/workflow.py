@@ -220,20 +220,23 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
     lines = [
         f"critical: U = {c.U:.4f} m/s, omega = {c.omega:.4f} rad/s (f = {c.frequency_hz:.4f} Hz), "
         f"K = {c.K:.4f}, branch {c.branch} ({c.mode})",
-        f"  the paper's interpolation (step 4): U = {c.U_interp:.4f} m/s, omega = {c.omega_interp:.4f} rad/s",
+        f"  interpolated linearly between the two K around the sign change: U = {c.U_interp:.4f} m/s, "
+        f"omega = {c.omega_interp:.4f} rad/s",
     ]
     modes = participating(result)
     if len(modes):
         shares = ", ".join(f"{row.label} {row.mass_weighted:.2f}" for row in modes.itertuples())
-        lines.append(f"participating modes (mass-weighted share >= {PARTICIPATION_THRESHOLD:g}): {shares}")
+        lines.append(f"participating modes (modal amplitude in the flutter motion, the largest = 1; "
+                     f">= {PARTICIPATION_THRESHOLD:g}): {shares}")
     onsets = result.onsets
     if len(onsets):
-        lines.append("changes of sign of the damping (onsets.csv has them all):")
+        lines.append("changes of sign of the damping:")
         for row in onsets.head(max_onsets).itertuples():
             lines.append(f"  {row.kind:<16} U = {row.U:9.4f} m/s  omega = {row.omega:8.4f} rad/s  K = {row.K:.4f}  "
                          f"branch {row.branch} ({row.mode})")
         if len(onsets) > max_onsets:
-            lines.append(f"  ... and {len(onsets) - max_onsets} more, up to U = {onsets['U'].max():.4g} m/s")
+            lines.append(f"  ... and {len(onsets) - max_onsets} more, up to U = {onsets['U'].max():.4g} m/s "
+                         "(all of them in onsets.csv, written by --out DIR)")
     if "note:" in result.message:
         lines.append(result.message[result.message.index("note:"):])
     return lines

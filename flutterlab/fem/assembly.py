@@ -36,6 +36,7 @@ import pandas as pd
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .. import _validate
 from .. import _generated as gen
 from ..aero import AeroTerm
 from ..conventions import NODE_DOFS, nodal_section_matrix, section_motion_matrix
@@ -182,9 +183,9 @@ class Assembly:
     def dof_index(self, node_id, dof: str) -> int:
         """Row of ``node_id``'s DOF ``dof`` (``"ux"`` ... ``"rz"``) in the full vector."""
         if node_id not in self._index:
-            raise ModelError(f"node {node_id!r} does not exist")
+            raise ModelError(f"node {_validate.show(node_id)} does not exist")
         if dof not in NODE_DOFS:
-            raise ModelError(f"unknown DOF {dof!r}; use one of {' '.join(NODE_DOFS)}")
+            raise ModelError(f"unknown DOF {_validate.show(dof)}; use one of {' '.join(NODE_DOFS)}")
         return 6 * self._index[node_id] + NODE_DOFS.index(dof)
 
     def dof_name(self, full_row: int) -> str:
@@ -449,6 +450,6 @@ class Assembly:
         """``S`` (3 x 6): ``(h, p, alpha) = S q_node`` at a deck node (:func:`~flutterlab.conventions.nodal_section_matrix`)."""
         self._stations  # noqa: B018 - builds the station directions
         if node_id not in self._station_direction:
-            raise ModelError(f"node {node_id!r} is not a deck node")
+            raise ModelError(f"node {_validate.show(node_id)} is not a deck node")
         direction, deck, up = self._station_direction[node_id]
         return nodal_section_matrix(direction, deck.wind, up, where=f"deck node {node_id}")

@@ -77,6 +77,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _validate
 from ..errors import ModelError
 from .checks import positive_number as _positive
 
@@ -415,9 +416,9 @@ def _point(xyz, name: str, where: str) -> np.ndarray:
     try:
         point = np.asarray(xyz, dtype=float)
     except (TypeError, ValueError):
-        raise ModelError(f"{where}: {name} must be three numbers, got {xyz!r}") from None
+        raise ModelError(f"{where}: {name} must be three numbers, got {_validate.show(xyz)}") from None
     if point.shape != (3,) or not np.all(np.isfinite(point)):
-        raise ModelError(f"{where}: {name} must be three finite numbers, got {xyz!r}")
+        raise ModelError(f"{where}: {name} must be three finite numbers, got {_validate.show(xyz)}")
     return point
 
 
