@@ -301,13 +301,20 @@ def _check_derivatives(path, missing="error", extrapolate="raise") -> list[str]:
 
     fd = FlutterDerivatives.from_csv(path, missing=missing, extrapolate=extrapolate)
     lo, hi = fd.K_range
-    points = {name: len(fd.measured(name)[0]) for name in DERIVATIVE_NAMES}
+    abscissae = {name: fd.measured(name)[0] for name in DERIVATIVE_NAMES}
+    points = {name: len(K) for name, K in abscissae.items()}
+    rows = np.unique(np.concatenate([K for K in abscissae.values() if len(K)])) if any(points.values()) else np.array([])
     measured = [f"{name} ({n})" for name, n in points.items() if n]
     others = [name for name, n in points.items() if not n]
-    lines = [f"{path}: flutter-derivative table, {max(points.values())} reduced frequencies",
-             f"  measured K = B omega / U from {lo:.5g} to {hi:.5g} (Ured = 2 pi / K from {2 * np.pi / hi:.4g} "
-             f"to {2 * np.pi / lo:.4g})",
-             f"  tabulated (points): {', '.join(measured) or 'none'}"]
+    fewest = min((n for n in points.values() if n), default=0)
+    per = f"{fewest}" if fewest == max(points.values()) else f"{fewest} to {max(points.values())}"
+    lines = [f"{path}: flutter-derivative table, {rows.size} reduced frequencies (rows), {per} points per derivative",
+             f"  every derivative measured for K = B omega / U from {lo:.5g} to {hi:.5g} (-), "
+             f"Ured = 2 pi / K from {2 * np.pi / hi:.4g} to {2 * np.pi / lo:.4g} (-)"]
+    if rows.size and (rows.min() < lo * (1 - 1e-12) or rows.max() > hi * (1 + 1e-12)):
+        lines.append(f"  the rows reach K from {rows.min():.5g} to {rows.max():.5g} (Ured {2 * np.pi / rows.max():.4g} "
+                     f"to {2 * np.pi / rows.min():.4g}) for some derivatives only")
+    lines.append(f"  tabulated (points): {', '.join(measured) or 'none'}")
     if others:
         lines.append(f"  not in the table (zero): {', '.join(others)}")
     return lines
@@ -323,9 +330,14 @@ def _check_modes(path, kind) -> list[str]:
         lines.append(f"  {len(modes.deck_shapes.s)} deck stations over {modes.deck_shapes.s.max() - modes.deck_shapes.s.min():.6g} m")
     lines.append(f"  rho = {modes.rho if modes.rho is not None else '(not given: 1.25)'}, "
                  f"damping_ratio = {modes.damping_ratio if modes.damping_ratio is not None else '(not given: 0)'}")
-    table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]]
+    table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]].rename(
+        columns={"omega": "omega (rad/s)", "f_Hz": "f (Hz)", "generalized_mass": "generalized mass (kg, kg m^2)"})
     lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
     return lines
+
+
+#: Natural modes a model's check lists.
+CHECK_MODES = 8
 
 
 def _check_model(path) -> list[str]:
@@ -338,4 +350,12 @@ def _check_model(path) -> list[str]:
              f"{len(model.supports)} supported nodes; {asm.n} free DOFs"]
     for k, deck in enumerate(model.decks):
         lines.append(f"  deck {deck.name or k}: B = {deck.B:g} m, derivatives {deck.source or '(none)'}")
+    from .fem import modal
+
+    massive = int((asm.M.diagonal() > 0).sum())
+    if massive:
+        modes = modal(model, min(CHECK_MODES, massive))
+        table = modes.table[["label", "omega", "f_Hz"]].rename(columns={"omega": "omega (rad/s)", "f_Hz": "f (Hz)"})
+        lines.append(f"  the {len(modes)} lowest natural modes:")
+        lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
     return lines

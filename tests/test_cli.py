@@ -292,3 +292,18 @@ def test_the_damping_each_mode_actually_gets_is_printed(capsys):
         expected = 100 * (a0 / (2 * omega[number - 1]) + a1 * omega[number - 1] / 2)
         assert percent == pytest.approx(expected, rel=5e-3)  # printed to 3 significant digits
     assert len(printed) >= 6 and printed[3] > 0.9  # V-2 gets almost twice the ratio given
+
+
+def test_check_counts_the_rows_gives_units_and_a_models_frequencies(capsys):
+    """Issue 23: check said "8 reduced frequencies" of the 10-row BB3 table (two rows hold only
+    H1, H4, A1, A4), gave no units, and showed no natural frequency of a model."""
+    from flutterlab.fem import modal
+
+    rows = [line for line in BB3.read_text(encoding="utf-8").splitlines()
+            if line.strip() and not line.startswith("#")][1:]
+    status, out, _ = run(["check", BB3, AIRFOIL, SECTION], capsys)
+    assert status == 0
+    assert f"{len(rows)} reduced frequencies (rows)" in out and "for some derivatives only" in out
+    assert "omega (rad/s)" in out and "f (Hz)" in out
+    for omega in modal(read_model(AIRFOIL), 8).omega:
+        assert f"{omega:.5g}" in out
