@@ -242,15 +242,24 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
     return lines
 
 
+#: The units of the columns of the tables the command writes, in their headers.
+CSV_UNITS = {"K": "K (-)", "U": "U (m/s)", "sigma": "sigma (1/s)", "omega": "omega (rad/s)",
+             "log_decrement": "log_decrement (-)", "damping_ratio": "damping_ratio (-)",
+             "U_interp": "U_interp (m/s)", "omega_interp": "omega_interp (rad/s)", "K_interp": "K_interp (-)",
+             "amplitude": "amplitude (-)", "mass_weighted": "mass_weighted (-)", "phase_deg": "phase (deg)",
+             "energy_share": "energy_share (-)"}
+
+
 def write_outputs(result, directory) -> list[Path]:
-    """``branches.csv``, ``onsets.csv``, ``participation.csv`` and the V-g figure ``v-g.png`` in ``directory``."""
+    """``branches.csv``, ``onsets.csv``, ``participation.csv`` and the V-g figure ``v-g.png`` in ``directory``;
+    the tables' headers carry their units (:data:`CSV_UNITS`)."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     written = []
     for name, table in (("branches", result.branches), ("onsets", result.onsets),
                         ("participation", result.participation)):
         path = directory / f"{name}.csv"
-        table.to_csv(path, index=False)
+        table.rename(columns=CSV_UNITS).to_csv(path, index=False)
         written.append(path)
     figure = result.plot()
     path = directory / "v-g.png"

@@ -161,12 +161,15 @@ def test_what_out_writes_is_the_analysis(tmp_path, capsys):
     import numpy as np
     import pandas as pd
 
+    from flutterlab.workflow import CSV_UNITS
+
     status, _, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--out", tmp_path], capsys)
     assert status == 0, err
     result = multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3)))
+    assert "U (m/s)" in (tmp_path / "branches.csv").read_text(encoding="utf-8").splitlines()[0]
     for name, frame in (("branches", result.branches), ("onsets", result.onsets),
                         ("participation", result.participation)):
-        written = pd.read_csv(tmp_path / f"{name}.csv")
+        written = pd.read_csv(tmp_path / f"{name}.csv").rename(columns={v: k for k, v in CSV_UNITS.items()})
         assert len(written) == len(frame), name
         numeric = [c for c in frame.columns if pd.api.types.is_numeric_dtype(frame[c])]
         assert numeric, name
