@@ -212,6 +212,22 @@ def _damping_line(result) -> str:
     return f"{what}: {items}{more}"
 
 
+def verdict(result) -> str:
+    """The answer first, in one sentence of Markdown: the flutter speed, frequency and mode, or up to
+    which speed no branch was found to flutter (every branch searched that far)."""
+    c = result.critical
+    if c is not None:
+        return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
+                f"K = {c.K:.4f}), on the branch of mode {c.mode}.")
+    searched = result.searched.dropna(subset=["U_max"]) if len(result.searched) else result.searched
+    if len(searched):
+        limiting = searched.loc[searched["U_max"].idxmin()]
+        return (f"**No flutter found up to {limiting['U_max']:.1f} m/s**, the highest speed at which every branch "
+                f"was searched (branch {int(limiting['branch'])}, {limiting['mode']}, reaches no further); "
+                "above it flutter is not excluded.")
+    return f"**No flutter found**: {result.message}"
+
+
 def describe_result(result, max_onsets: int = 6) -> list[str]:
     """Plain lines: the critical state (or the solver's message), the participating modes, the onsets."""
     c = result.critical

@@ -110,6 +110,10 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     html = page.read_text(encoding="utf-8")
     expected = multimode(Modes.section_from_json(SECTION, FlutterDerivatives.from_csv(STOREBAELT))).critical
     assert f"U = {expected.U:.4f} m/s" in html
+    # the answer first (issue 23): the verdict comes before the inputs, and nothing says how the page is made
+    verdict = f"Flutter at U = {expected.U:.2f} m/s"
+    assert verdict in html and html.index(verdict) < html.index("Inputs") < html.index("Flutter derivatives")
+    assert "This page is written by" not in html
     assert "Traceback" not in html
     assert html.count("data:image/png;base64") >= 3          # derivatives, shapes, V-g: embedded
     assert "<script" not in html                              # nothing fetched from a CDN
@@ -310,3 +314,13 @@ def test_check_counts_the_rows_gives_units_and_a_models_frequencies(capsys):
     assert "omega (rad/s)" in out and "f (Hz)" in out
     for omega in modal(read_model(AIRFOIL), 8).omega:
         assert f"{omega:.5g}" in out
+
+
+def test_the_verdict_without_flutter_gives_the_speed_every_branch_reached():
+    from flutterlab.workflow import verdict
+
+    d = FlutterDerivatives.from_csv(STOREBAELT)
+    result = multimode(Modes.section_from_json(SECTION, d), K=[d.K_range[1] * 0.9, d.K_range[1]])
+    assert result.critical is None
+    reached = result.branches.groupby("branch")["U"].max().min()
+    assert verdict(result).startswith(f"**No flutter found up to {reached:.1f} m/s**")
