@@ -218,14 +218,21 @@ def verdict(result) -> str:
     c = result.critical
     if c is not None:
         return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
-                f"K = {c.K:.4f}), on the branch of mode {c.mode}.")
+                f"K = {c.K:.4f}), on the branch of {mode_name(result, c.mode)}.")
     searched = result.searched.dropna(subset=["U_max"]) if len(result.searched) else result.searched
     if len(searched):
         limiting = searched.loc[searched["U_max"].idxmin()]
         return (f"**No flutter found up to {limiting['U_max']:.1f} m/s**, the highest speed at which every branch "
-                f"was searched (branch {int(limiting['branch'])}, {limiting['mode']}, reaches no further); "
+                f"was searched ({mode_name(result, limiting['mode'])} reaches no further); "
                 "above it flutter is not excluded.")
     return f"**No flutter found**: {result.message}"
+
+
+def mode_name(result, label) -> str:
+    """A branch as a user reads it: the number (from 1) and label of the mode it continues,
+    ``"mode 9 (T-S-1)"``, the numbers those of ``check`` and of the modes file."""
+    numbers = dict(zip(result.modal_damping["label"], result.modal_damping["mode"])) if len(result.modal_damping) else {}
+    return f"mode {int(numbers[label])} ({label})" if label in numbers else str(label)
 
 
 def describe_result(result, max_onsets: int = 6) -> list[str]:
@@ -235,13 +242,13 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
         return [f"no flutter: {result.message}"]
     lines = [
         f"critical: U = {c.U:.4f} m/s, omega = {c.omega:.4f} rad/s (f = {c.frequency_hz:.4f} Hz), "
-        f"K = {c.K:.4f}, branch {c.branch} ({c.mode})",
+        f"K = {c.K:.4f}, on the branch of {mode_name(result, c.mode)}",
         f"  interpolated linearly between the two K around the sign change: U = {c.U_interp:.4f} m/s, "
         f"omega = {c.omega_interp:.4f} rad/s",
     ]
     modes = participating(result)
     if len(modes):
-        shares = ", ".join(f"{row.label} {row.mass_weighted:.2f}" for row in modes.itertuples())
+        shares = ", ".join(f"{row.mode} {row.label} {row.mass_weighted:.2f}" for row in modes.itertuples())
         lines.append(f"participating modes (modal amplitude in the flutter motion, the largest = 1; "
                      f">= {PARTICIPATION_THRESHOLD:g}): {shares}")
     onsets = result.onsets
@@ -249,7 +256,7 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
         lines.append("changes of sign of the damping:")
         for row in onsets.head(max_onsets).itertuples():
             lines.append(f"  {row.kind:<16} U = {row.U:9.4f} m/s  omega = {row.omega:8.4f} rad/s  K = {row.K:.4f}  "
-                         f"branch {row.branch} ({row.mode})")
+                         f"{mode_name(result, row.mode)}")
         if len(onsets) > max_onsets:
             lines.append(f"  ... and {len(onsets) - max_onsets} more, up to U = {onsets['U'].max():.4g} m/s "
                          "(all of them in onsets.csv, written by --out DIR)")
@@ -275,6 +282,9 @@ def write_outputs(result, directory) -> list[Path]:
     for name, table in (("branches", result.branches), ("onsets", result.onsets),
                         ("participation", result.participation)):
         path = directory / f"{name}.csv"
+        if "branch" in table.columns:  # the branch's mode by its number from 1, as the console names it
+            numbers = dict(zip(result.modal_damping["label"], result.modal_damping["mode"]))
+            table = table.assign(mode_number=[numbers.get(label, "") for label in table["mode"]])
         table.rename(columns=CSV_UNITS).to_csv(path, index=False)
         written.append(path)
     figure = result.plot()

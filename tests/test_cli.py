@@ -39,7 +39,9 @@ def test_flutter_on_modes_prints_the_critical_state_and_writes_the_tables(tmp_pa
     assert status == 0, err
     expected = multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(STOREBAELT))).critical
     assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
-    assert f"branch {expected.branch} ({expected.mode})" in out
+    # one numbering (issue 23): the branch named by its mode's number in the file, from 1, as check numbers it
+    number = list(Modes.from_json(MODES, FlutterDerivatives.from_csv(STOREBAELT)).labels).index(expected.mode) + 1
+    assert f"on the branch of mode {number} ({expected.mode})" in out
     # the file's rho and damping were used, and the output says so
     assert "rho = 1.22 kg/m^3" in out and "damping ratio = 0.003" in out
     assert "participating modes" in out and "onset" in out
@@ -324,3 +326,18 @@ def test_the_verdict_without_flutter_gives_the_speed_every_branch_reached():
     assert result.critical is None
     reached = result.branches.groupby("branch")["U"].max().min()
     assert verdict(result).startswith(f"**No flutter found up to {reached:.1f} m/s**")
+
+
+def test_check_and_flutter_number_the_modes_alike(tmp_path, capsys):
+    """Issue 23: T-S-1 was "mode 9" in check and "branch 8" in flutter."""
+    import pandas as pd
+
+    _, checked, _ = run(["check", MODES], capsys)
+    number = int(re.search(r"^\s*(\d+)\s+T-S-1\b", checked, re.M).group(1))
+    status, out, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--out", tmp_path], capsys)
+    assert status == 0, err
+    assert f"mode {number} (T-S-1)" in out
+    onsets = pd.read_csv(tmp_path / "onsets.csv")
+    assert set(onsets.loc[onsets["mode"] == "T-S-1", "mode_number"]) == {number}
+    participation = pd.read_csv(tmp_path / "participation.csv")
+    assert int(participation.loc[participation["label"] == "T-S-1", "mode"].iloc[0]) == number

@@ -402,7 +402,7 @@ def _participation(modes, asm, vector):
     reference = y[np.argmax(amplitude)]
     mnorm = np.real(vector.conj() @ (asm.M @ vector))
     return pd.DataFrame({
-        "mode": np.arange(len(y)),
+        "mode": np.arange(1, len(y) + 1),  # numbered from 1, as everywhere a user reads them
         "label": list(modes.labels),
         "omega": modes.omega,
         "amplitude": amplitude / amplitude.max(),

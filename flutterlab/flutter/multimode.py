@@ -66,7 +66,7 @@ def _select(modes, use):
     return selected
 
 
-def _participation(modes, vector):
+def _participation(modes, vector, numbers):
     import pandas as pd
 
     mass = np.asarray(modes.generalized_mass, dtype=float)
@@ -75,7 +75,7 @@ def _participation(modes, vector):
     weighted = np.sqrt(mass) * amplitude
     reference = y[np.argmax(weighted)]
     return pd.DataFrame({
-        "mode": np.arange(len(y)),
+        "mode": numbers,  # the modes' numbers in the file, from 1 (a selection keeps them)
         "label": list(modes.labels),
         "omega": np.asarray(modes.omega, dtype=float),
         "amplitude": amplitude / amplitude.max(),
@@ -162,7 +162,9 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     context = analysis_context(modes, rho, damping)
     rho = _checked(inputs.air_density, context, "rho")
     aero = inputs.aero_kind(aero)
+    every = list(modes.labels)
     modes = _select(modes, use)
+    numbers = np.array([every.index(label) + 1 for label in modes.labels])
     plausibility.check_modes(modes, rho, "multimode")
     omega = np.asarray(modes.omega, dtype=float)
     xi = _checked(inputs.damping_ratios, context, "damping", len(omega))
@@ -177,11 +179,11 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     problem.labels = list(modes.labels)
     out = run(problem, grid, refine_grid, _branch_names(modes))
     critical = out["critical"]
-    participation = _participation(modes, critical.vector) if critical is not None else _participation_empty()
+    participation = _participation(modes, critical.vector, numbers) if critical is not None else _participation_empty()
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
                          out["K_searched"], out["message"], method="multimode", aero=aero, problem=problem,
                          inputs={**context, "rho": rho, "damping": context["damping"]}, searched=out["searched"],
-                         modal_damping=modal_damping_table(modes.labels, omega, xi))
+                         modal_damping=modal_damping_table(modes.labels, omega, xi, numbers))
 
 
 def _participation_empty():

@@ -140,10 +140,12 @@ class FlutterResult:
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
 
 
-def modal_damping_table(labels, omega, damping_ratio) -> pd.DataFrame:
-    """One row per mode, numbered from 1: label, omega (rad/s), the damping ratio it gets (-)."""
+def modal_damping_table(labels, omega, damping_ratio, numbers=None) -> pd.DataFrame:
+    """One row per mode: its number (from 1; ``numbers`` where the modes are a selection), label,
+    omega (rad/s) and the damping ratio it gets (-)."""
     omega = np.asarray(omega, dtype=float)
-    return pd.DataFrame({"mode": np.arange(1, omega.size + 1), "label": list(labels), "omega": omega,
+    numbers = np.arange(1, omega.size + 1) if numbers is None else np.asarray(numbers)
+    return pd.DataFrame({"mode": numbers, "label": list(labels), "omega": omega,
                          "damping_ratio": np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)})
 
 
