@@ -173,7 +173,7 @@ def _no_flutter_verdict(where, ranges) -> str:
         return f"no branch becomes unstable for {where}"
     limiting = ranges.loc[ranges["U_max"].idxmin()]
     high = float(limiting["U_max"])
-    name = f"branch {int(limiting['branch'])}" + (f" ({limiting['mode']})" if limiting["mode"] else "")
+    name = f"the branch of {limiting['mode']}" if limiting["mode"] else f"branch {int(limiting['branch'])}"
     if high >= 0.999 * float(ranges["U_max"].max()):
         return f"no branch becomes unstable for {where}"
     # on three lines, so that neither a console nor a notebook page has to scroll sideways
