@@ -32,6 +32,7 @@ from . import _validate
 from . import report
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError, FlutterlabError, ModeSelectionError
+from .flutter.result import limiting_branch
 
 #: Tables of the paper whose structure and derivatives are unpublished (section 4.2).
 NOT_REPRODUCIBLE = ("table_9",)
@@ -441,10 +442,10 @@ def combination_table(modes, combinations, results) -> pd.DataFrame:
 def _no_flutter_outcome(result) -> str:
     """A table cell for an analysis without flutter: up to which speed every branch was searched
     (``result.searched``; the full statement is ``result.message``)."""
-    searched = result.searched.dropna(subset=["U_max"]) if len(result.searched) else result.searched
-    if not len(searched):
+    limiting = limiting_branch(result.searched)
+    if limiting is None:
         return result.message
-    every, some = float(searched["U_max"].min()), float(searched["U_max"].max())
+    every, some = float(limiting["U_max"]), float(result.searched["U_max"].max())
     return (f"no flutter found: every branch searched up to {every:.4g} m/s"
             + (f", some to {some:.4g}" if some > 1.001 * every else ""))
 

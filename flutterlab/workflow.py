@@ -219,9 +219,10 @@ def verdict(result) -> str:
     if c is not None:
         return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
                 f"K = {c.K:.4f}), on the branch of {mode_name(result, c.mode)}.")
-    searched = result.searched.dropna(subset=["U_max"]) if len(result.searched) else result.searched
-    if len(searched):
-        limiting = searched.loc[searched["U_max"].idxmin()]
+    from .flutter.result import limiting_branch
+
+    limiting = limiting_branch(result.searched)
+    if limiting is not None:
         return (f"**No flutter found up to {limiting['U_max']:.1f} m/s**, the highest speed at which every branch "
                 f"was searched ({mode_name(result, limiting['mode'])} reaches no further); "
                 "above it flutter is not excluded.")
@@ -231,7 +232,7 @@ def verdict(result) -> str:
 def mode_name(result, label) -> str:
     """A branch as a user reads it: the number (from 1) and label of the mode it continues,
     ``"mode 9 (T-S-1)"``, the numbers those of ``check`` and of the modes file."""
-    numbers = dict(zip(result.modal_damping["label"], result.modal_damping["mode"])) if len(result.modal_damping) else {}
+    numbers = result.mode_numbers
     return f"mode {int(numbers[label])} ({label})" if label in numbers else str(label)
 
 
@@ -265,12 +266,12 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
     return lines
 
 
-#: The units of the columns of the tables the command writes, in their headers.
+#: The units of the columns of the tables the command writes and shows, in their headers.
 CSV_UNITS = {"K": "K (-)", "U": "U (m/s)", "sigma": "sigma (1/s)", "omega": "omega (rad/s)",
              "log_decrement": "log_decrement (-)", "damping_ratio": "damping_ratio (-)",
              "U_interp": "U_interp (m/s)", "omega_interp": "omega_interp (rad/s)", "K_interp": "K_interp (-)",
              "amplitude": "amplitude (-)", "mass_weighted": "mass_weighted (-)", "phase_deg": "phase (deg)",
-             "energy_share": "energy_share (-)"}
+             "energy_share": "energy_share (-)", "f_Hz": "f (Hz)", "generalized_mass": "generalized mass (kg, kg m^2)"}
 
 
 def write_outputs(result, directory) -> list[Path]:
@@ -283,7 +284,7 @@ def write_outputs(result, directory) -> list[Path]:
                         ("participation", result.participation)):
         path = directory / f"{name}.csv"
         if "branch" in table.columns:  # the branch's mode by its number from 1, as the console names it
-            numbers = dict(zip(result.modal_damping["label"], result.modal_damping["mode"]))
+            numbers = result.mode_numbers
             table = table.assign(mode_number=[numbers.get(label, "") for label in table["mode"]])
         table.rename(columns=CSV_UNITS).to_csv(path, index=False)
         written.append(path)
@@ -365,8 +366,7 @@ def _check_modes(path, kind) -> list[str]:
         lines.append(f"  {len(modes.deck_shapes.s)} deck stations over {modes.deck_shapes.s.max() - modes.deck_shapes.s.min():.6g} m")
     lines.append(f"  rho = {modes.rho if modes.rho is not None else '(not given: 1.25)'}, "
                  f"damping_ratio = {modes.damping_ratio if modes.damping_ratio is not None else '(not given: 0)'}")
-    table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]].rename(
-        columns={"omega": "omega (rad/s)", "f_Hz": "f (Hz)", "generalized_mass": "generalized mass (kg, kg m^2)"})
+    table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]].rename(columns=CSV_UNITS)
     lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
     return lines
 
@@ -390,7 +390,7 @@ def _check_model(path) -> list[str]:
     massive = int((asm.M.diagonal() > 0).sum())
     if massive:
         modes = modal(model, min(CHECK_MODES, massive))
-        table = modes.table[["label", "omega", "f_Hz"]].rename(columns={"omega": "omega (rad/s)", "f_Hz": "f (Hz)"})
+        table = modes.table[["label", "omega", "f_Hz"]].rename(columns=CSV_UNITS)
         lines.append(f"  the {len(modes)} lowest natural modes:")
         lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
     return lines

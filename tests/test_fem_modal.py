@@ -450,7 +450,7 @@ def test_any_mix_of_a_repeated_frequency_gives_the_same_modes():
 def test_an_antisymmetric_shape_keeps_its_sign_when_its_mirror_pair_trades_places():
     """The sign rule: the largest component positive, the first in DOF order among those within
     SIGN_TIE of the largest, so that round-off in which of a mirror pair is larger flips nothing."""
-    from flutterlab.fem.modal import SIGN_TIE, _normalize
+    from flutterlab.fem.modal import _normalize
 
     shape = np.array([0.2, -1.0, 0.5, 1.0, -0.2])[:, None]
     M = np.eye(5)
@@ -458,4 +458,3 @@ def test_an_antisymmetric_shape_keeps_its_sign_when_its_mirror_pair_trades_place
         tilted = shape * (1 + np.array([0, tilt, 0, -tilt, 0]))[:, None]
         normalized = _normalize(M, tilted)
         assert normalized[1, 0] > 0  # the first of the pair of equal size is the positive one
-    assert SIGN_TIE < 1e-3

@@ -59,7 +59,7 @@ def _resolved_repeated(asm, omega, shapes):
     """Repeated frequencies' modes rotated into symmetric and antisymmetric ones
     (:func:`flutterlab.modes.classification.mirror_rotation`), their frequencies the Rayleigh
     quotients of the rotated shapes: what the eigensolver left to round-off, decided by rule."""
-    if not classification.degenerate_clusters(omega) or not hasattr(asm, "deck_stations") or len(asm.deck_stations()) < 3:
+    if not classification.degenerate_clusters(omega) or len(asm.deck_stations()) < 3:
         return omega, shapes
     rotation = classification.mirror_rotation(omega, _assembly_deck_shapes(asm, shapes), getattr(asm, "B_ref", None))
     if np.array_equal(rotation, np.eye(omega.size)):

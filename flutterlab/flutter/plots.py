@@ -82,9 +82,12 @@ def plot_branches(result, ax=None, branches=None):
     chosen = chosen_branches(result, branches, U_max)
     table = result.branches[result.branches["branch"].isin(chosen)]
     window = table[table["U"] <= U_max] if np.isfinite(U_max) else table
+    # a branch named by its mode, numbered from 1 as in the modes file and the console
+    numbers = result.mode_numbers
     for (branch, mode), rows in table.groupby(["branch", "mode"], sort=True):
         rows = rows.sort_values("U")
-        label = f"{branch}: {mode}" + (" (critical)" if critical is not None and branch == critical.branch else "")
+        name = f"{int(numbers[mode])}: {mode}" if mode in numbers else str(mode)
+        label = name + (" (critical)" if critical is not None and branch == critical.branch else "")
         line, = top.plot(rows["U"], rows["log_decrement"], lw=1.6 if "critical" in label else 1.2, label=label)
         bottom.plot(rows["U"], rows["omega"], lw=1.2, color=line.get_color())
     top.axhline(0.0, color="0.3", lw=0.8)
@@ -109,7 +112,7 @@ def plot_branches(result, ax=None, branches=None):
     top.set_title(f"{result.method} ({result.aero}): {'no flutter' if critical is None else 'flutter'}{shown}")
     handles, labels = top.get_legend_handles_labels()
     if own:
-        fig.legend(handles, labels, loc="outside right upper", fontsize="small", title="branch: mode")
+        fig.legend(handles, labels, loc="outside right upper", fontsize="small", title="mode")
     else:
         top.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
                    borderaxespad=0.0)

@@ -114,6 +114,12 @@ class FlutterResult:
                                    repr=False, compare=False)
 
     @property
+    def mode_numbers(self) -> dict:
+        """``{label: number}`` of the modes analysed, numbered from 1 as in their file (and in
+        ``flutterlab check``): how a branch is named to a user, by the mode it continues."""
+        return dict(zip(self.modal_damping["label"], self.modal_damping["mode"]))
+
+    @property
     def U_searched(self) -> tuple[float, float]:
         U = self.branches["U"].to_numpy()
         U = U[np.isfinite(U) & (U > 0)]
@@ -165,13 +171,19 @@ def searched_ranges(tracked, B_ref, names=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def limiting_branch(ranges):
+    """The row of :func:`searched_ranges` whose highest searched speed is the lowest: every branch
+    was searched up to its ``U_max``, this one no further.  None when no branch was searched."""
+    ranges = ranges.dropna(subset=["U_min", "U_max"]) if len(ranges) else ranges
+    return ranges.loc[ranges["U_max"].idxmin()] if len(ranges) else None
+
+
 def _no_flutter_verdict(where, ranges) -> str:
     """'No flutter', and up to which speed that holds on every branch: the lowest of the branches'
     highest searched speeds, on the branch that has it (``result.searched`` has them all)."""
-    ranges = ranges.dropna(subset=["U_min", "U_max"])
-    if ranges.empty:
+    limiting = limiting_branch(ranges)
+    if limiting is None:
         return f"no branch becomes unstable for {where}"
-    limiting = ranges.loc[ranges["U_max"].idxmin()]
     high = float(limiting["U_max"])
     name = f"the branch of {limiting['mode']}" if limiting["mode"] else f"branch {int(limiting['branch'])}"
     if high >= 0.999 * float(ranges["U_max"].max()):
@@ -190,15 +202,16 @@ def summary_message(critical, crossings, tracked, B_ref, K_searched, names=None)
     U_lo, U_hi = (finite.min(), finite.max()) if finite.size else (np.nan, np.nan)
     where = f"K in [{K_searched[0]:.4g}, {K_searched[1]:.4g}] (U from {U_lo:.4g} to {U_hi:.4g} m/s)"
     unstable = np.flatnonzero(tracked.sigma[-1] > 0)
+    named = (lambda b: f"the branch of {names[b]}") if names is not None else (lambda b: f"branch {b}")  # noqa: E731
     if critical is not None:
         note = ""
         if unstable.size:
-            note = (f"; note: branch {int(unstable[0])} is already unstable at the lowest wind speed "
+            note = (f"; note: {named(int(unstable[0]))} is already unstable at the lowest wind speed "
                     f"searched (K = {tracked.K[-1]:.4g}), an onset may lie below the range")
         return (f"flutter at U = {critical.U:.6g} m/s, omega = {critical.omega:.6g} rad/s, "
                 f"K = {critical.K:.6g} on branch {critical.branch} ({critical.mode}); searched {where}{note}")
     if unstable.size:
         b = int(unstable[0])
-        return (f"no onset found for {where}: branch {b} is already unstable at the lowest wind speed "
+        return (f"no onset found for {where}: {named(b)} is already unstable at the lowest wind speed "
                 f"searched (U = {U[-1, b]:.4g} m/s at K = {tracked.K[-1]:.4g}); the onset lies below the range")
     return _no_flutter_verdict(where, searched_ranges(tracked, B_ref, names))
