@@ -10,6 +10,10 @@ can be used on its own.
 
 from importlib import import_module
 
+from . import _moved
+
+_moved.install()
+
 __version__ = "0.1.0"
 
 _PUBLIC = {

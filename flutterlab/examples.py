@@ -193,7 +193,7 @@ def modal_coupling(modes, vertical, torsional, kind="consistent") -> float:
     onto the pair is :math:`\int\phi_h\phi_\alpha\,ds` times its section value, those of
     :math:`H_4^*` and :math:`A_3^*` give the squares.  For a structure whose two modes are
     purely vertical and purely torsional with uniform mass, this is the ``coupling`` of
-    :func:`flutterlab.classical.scanlan_two_mode` that turns the section's two-mode
+    :func:`flutterlab.flutter.classical.scanlan_two_mode` that turns the section's two-mode
     analysis into the structure's (1 for a section model).
     """
     from ._generated import section_aero_basis

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from . import _derivative_table
+from .derivatives import table as _derivative_table
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError, DerivativeDataError, FlutterlabError
 

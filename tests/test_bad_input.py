@@ -20,7 +20,7 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from flutterlab import classical
+from flutterlab.flutter import classical
 from flutterlab.conventions import DERIVATIVE_NAMES
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import (AnalysisInputError, DerivativeDataError, ExtrapolationError, FlutterlabError,

@@ -12,7 +12,7 @@ import pytest
 matplotlib.use("Agg")
 
 from flutterlab import DERIVATIVE_NAMES, FlutterDerivatives  # noqa: E402
-from flutterlab._closed_forms import theodorsen_function  # noqa: E402
+from flutterlab.derivatives.closed_forms import theodorsen_function  # noqa: E402
 from flutterlab.errors import AnalysisInputError, DerivativeDataError, ExtrapolationError  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "derivatives"

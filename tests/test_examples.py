@@ -2,7 +2,7 @@
 
 References: the eigenproblem of a uniform torsion chain solved numerically here (scipy), the
 clamped-free beam's first eigenfunction (cos b cosh b = -1), Theodorsen's flat plate through
-flutterlab.classical (Bisplinghoff, Ashley and Halfman 1955), and Ge and Tanaka's (2000)
+flutterlab.flutter.classical (Bisplinghoff, Ashley and Halfman 1955), and Ge and Tanaka's (2000)
 torsional frequencies as printed in Table 1 of the paper (Vu et al., section 4.1.1).
 """
 
@@ -15,7 +15,8 @@ import scipy.linalg as la
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from flutterlab import classical, examples, report
+from flutterlab import examples, report
+from flutterlab.flutter import classical
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, FlutterlabError, ModeSelectionError
 from flutterlab.fem import Deck, Model, Section, modal

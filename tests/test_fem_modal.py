@@ -396,7 +396,7 @@ def test_asymmetric_model_file_is_what_its_builder_writes(asymmetric):
 def test_corrected_inertia_reproduces_the_papers_empirical_flutter_speeds():
     """Why I_m = 5.44e6 (not GJ / 10): with the FE frequencies V-1 and T-1, Rocard's and Selberg's
     formulas give the paper's Table 3 (94.22 and 93.88 m/s); the printed I_m = 5.44e5 gives 43 and 53."""
-    from flutterlab import classical
+    from flutterlab.flutter import classical
 
     a = AIRFOIL
     asm, omega, shapes = frequencies_of(airfoil_model(), 4)

@@ -251,7 +251,7 @@ def test_error_columns_use_the_printed_tables_and_both_denominators():
 
 
 def test_table3_row_quotes_the_classical_modules_numbers():
-    from flutterlab import classical
+    from flutterlab.flutter import classical
 
     s = dict(B=40.0, m=2.0e4, I_m=5.44e6, omega_h=0.888, omega_alpha=2.152, rho=1.25)
     (row,) = errata.table3_findings()

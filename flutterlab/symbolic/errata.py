@@ -394,10 +394,10 @@ def error_column_findings() -> list[Finding]:
 def table3_findings(B=40.0, m=2.0e4, I_m=5.44e6, omega_h=0.888, omega_alpha=2.152, rho=1.25) -> list[Finding]:
     r"""Table 3's Kloppel (100.6 m/s) and van der Put (107.3 m/s) rows, quoted via Ge and Tanaka (2000).
 
-    Van der Put's approximation as stated in :mod:`flutterlab.classical`,
+    Van der Put's approximation as stated in :mod:`flutterlab.flutter.classical`,
     :math:`U_f = \omega_h b[1 + (\epsilon - 0.5)\sqrt{0.72\,\mu\,r/b}]`, evaluated here
     with Ge and Tanaka's frequencies; the exact flat plate (Kloppel and Thiele) is
-    computed by :func:`flutterlab.classical.kloppel_thiele` and checked in the tests.
+    computed by :func:`flutterlab.flutter.classical.kloppel_thiele` and checked in the tests.
     """
     b = B / 2
     mu, r, epsilon = m / (np.pi * rho * b**2), np.sqrt(I_m / m), omega_alpha / omega_h

@@ -10,7 +10,7 @@ Ge and Tanaka (2000) in Table 1, omega_V1 = 0.888 and omega_T1 = 2.152 rad/s.
 import numpy as np
 import pytest
 
-from flutterlab import classical
+from flutterlab.flutter import classical
 from flutterlab.errors import AnalysisInputError, FlutterlabError
 
 CANTILEVER = dict(B=40.0, m=2.0e4, I_m=5.44e6, omega_h=0.888, omega_alpha=2.152, rho=1.25)

@@ -55,9 +55,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._derivative_table import ABSCISSAE, Series
-from .conventions import DERIVATIVE_NAMES
-from .errors import DerivativeDataError
+from .table import ABSCISSAE, Series
+from ..conventions import DERIVATIVE_NAMES
+from ..errors import DerivativeDataError
 
 #: Zasso's names, in the order of DERIVATIVE_NAMES.
 ZASSO_NAMES: tuple[str, ...] = tuple(name.lower() for name in DERIVATIVE_NAMES)

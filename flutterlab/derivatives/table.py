@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _validate
-from .conventions import DERIVATIVE_NAMES
-from .errors import DerivativeDataError
+from .. import _validate
+from ..conventions import DERIVATIVE_NAMES
+from ..errors import DerivativeDataError
 
 #: Abscissa column names and their conversion to Ured = U/(f B) = 2 pi / K.
 ABSCISSAE = {

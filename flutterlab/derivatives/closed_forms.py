@@ -72,7 +72,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import hankel2
 
-from .conventions import DERIVATIVE_NAMES
+from ..conventions import DERIVATIVE_NAMES
 
 _INDEX = {name: i for i, name in enumerate(DERIVATIVE_NAMES)}
 

@@ -34,9 +34,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from .conventions import DERIVATIVE_NAMES
-from . import _validate
-from .errors import AnalysisInputError
+from ..conventions import DERIVATIVE_NAMES
+from ..derivatives.closed_forms import theodorsen_function
+from .. import _validate
+from ..errors import AnalysisInputError
 
 
 def _check_positive(**values):
@@ -91,8 +92,6 @@ def theodorsen_section_forces(k, b, rho):
         M = -\pi\rho b^2\left(\tfrac{Ub}{2}\dot\alpha + \tfrac{b^2}{8}\ddot\alpha\right)
             + \pi\rho U b^2 C(k)\,(\dot h + U\alpha + \tfrac b2\dot\alpha).
     """
-    from ._closed_forms import theodorsen_function
-
     c = complex(theodorsen_function(k))
     s = 1j  # d/dt at omega = 1, so U = b / k
     U = b / k

@@ -28,11 +28,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 from scipy.interpolate import make_interp_spline
 
-from . import _closed_forms, _derivative_table, _notations, _validate
-from .conventions import DERIVATIVE_NAMES
-from .errors import AnalysisInputError, DerivativeDataError, ExtrapolationError
+from .. import _validate
+from . import closed_forms as _closed_forms, notations as _notations, table as _derivative_table
+from .plot import plot_derivatives
+from ..conventions import DERIVATIVE_NAMES
+from ..errors import AnalysisInputError, DerivativeDataError, ExtrapolationError
 
 __all__ = ["FlutterDerivatives", "EXTRAPOLATION_POLICIES"]
 
@@ -433,8 +436,6 @@ class FlutterDerivatives:
 
     def at(self, K):
         """A DataFrame (index K, columns H1..H6, P1..P6, A1..A6) at the reduced frequencies K."""
-        import pandas as pd
-
         K = np.atleast_1d(_as_K(K)).ravel()
         return pd.DataFrame(self.evaluate(K), index=pd.Index(K, name="K"), columns=list(DERIVATIVE_NAMES))
 
@@ -455,8 +456,6 @@ class FlutterDerivatives:
 
     def to_zasso(self, K):
         """A DataFrame (index K, columns h1..h6, p1..p6, a1..a6) in Zasso's notation."""
-        import pandas as pd
-
         K = np.atleast_1d(_as_K(K)).ravel()
         values = _notations.zasso_from_scanlan(K, self.evaluate(K))
         return pd.DataFrame(values, index=pd.Index(K, name="K"), columns=list(_notations.ZASSO_NAMES))
@@ -474,8 +473,6 @@ class FlutterDerivatives:
 
     def measured_table(self, abscissa="Ured"):
         """The measured points as a DataFrame (index ``abscissa``, NaN where not measured)."""
-        import pandas as pd
-
         if self.is_analytic:
             raise DerivativeDataError(f"{self.name}: an analytic set has no measured points; use at(K)")
         _validate.choice(abscissa, tuple(_derivative_table.ABSCISSAE), "abscissa", DerivativeDataError)
@@ -522,8 +519,6 @@ class FlutterDerivatives:
         measured range); an analytic set is drawn over ``Ured`` (default 0.5..20).
         Returns the matplotlib Figure.
         """
-        from ._plotting import plot_derivatives
-
         return plot_derivatives(self, Ured=Ured, title=title)
 
     def __repr__(self):

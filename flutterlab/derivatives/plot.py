@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .conventions import DERIVATIVE_NAMES
+from ..conventions import DERIVATIVE_NAMES
 
 _FAMILIES = (("H", "vertical: $H_i^*$"), ("P", "lateral: $P_i^*$"), ("A", "torsional: $A_i^*$"))
 
