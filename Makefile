@@ -84,7 +84,7 @@ test: pytest nbval inputs reproduction check-pages
 # settings, not three, to keep it with make test within CI's 15 minutes on 2 cores. A checked digit
 # that moves here was never determined by the method (book: "Reproducibility", running chapter).
 PORTABLE_TESTS := $(wildcard tests/test_flutter_*.py) $(wildcard tests/test_fem_*.py) tests/test_modes.py \
-  tests/test_sensitivity.py tests/test_uncertainty.py tests/test_classical.py tests/test_iabse.py tests/test_examples.py
+  tests/test_sensitivity.py tests/test_uncertainty.py tests/test_flutter_classical.py tests/test_paper_iabse.py tests/test_paper_studies.py
 PORTABILITY_SETTINGS := "OPENBLAS_CORETYPE=Sandybridge OPENBLAS_NUM_THREADS=2" \
   "OPENBLAS_CORETYPE=Prescott OPENBLAS_NUM_THREADS=2 NPY_DISABLE_CPU_FEATURES=X86_V3,X86_V4,AVX512_ICL,AVX512_SPR"
 

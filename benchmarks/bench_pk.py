@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flutterlab import iabse
+from flutterlab import paper
 from flutterlab.fem import Model
 from flutterlab.flutter import direct, in_wind, in_wind_direct, multimode
 
@@ -34,9 +34,9 @@ def timed(fn):
 
 
 def main():
-    modes = iabse.benchmark_modes("2a")
+    modes = paper.iabse.benchmark_modes("2a")
     speeds = np.arange(10.0, 75.01, 1.0)
-    options = dict(rho=iabse.RHO, damping=iabse.DAMPING)
+    options = dict(rho=paper.iabse.RHO, damping=paper.iabse.DAMPING)
     t_pk, table = timed(lambda: in_wind(modes, speeds, **options))
     iterations = int(table["iterations"].sum())
     m = len(modes)

@@ -22,6 +22,9 @@ MOVED = {
     "flutterlab._derivative_table": "flutterlab.derivatives.table",
     "flutterlab._notations": "flutterlab.derivatives.notations",
     "flutterlab._plotting": "flutterlab.derivatives.plot",
+    "flutterlab.report": "flutterlab.paper",
+    "flutterlab.examples": "flutterlab.paper",
+    "flutterlab.iabse": "flutterlab.paper.iabse",
 }
 
 

@@ -354,13 +354,13 @@ def _builder(name):
 
 @pytest.fixture(scope="module")
 def asymmetric():
-    from flutterlab import examples
+    from flutterlab import paper
 
     builder = _builder("build_asymmetric_cable_stayed")
     model = Model.from_json(MODELS / "asymmetric_cable_stayed.json")
     modes = modal(model, 30)
     x_high, x_low = builder.LARGE_SIDE_SPAN, builder.LARGE_SIDE_SPAN + builder.MAIN_SPAN
-    table = examples.region_labels(modes, model, (x_high, x_low),
+    table = paper.region_labels(modes, model, (x_high, x_low),
                                    {"LS": (0.0, x_high), "SS": (x_low, builder.CABLE_STAYED_LENGTH)},
                                    {"HP": x_high, "LP": x_low})
     return builder, model, modes, dict(zip(table["label"], modes.omega))

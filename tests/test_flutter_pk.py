@@ -26,7 +26,7 @@ import pytest
 from scipy.special import hankel2
 
 import flutterlab
-from flutterlab import iabse
+from flutterlab import paper
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, FlutterlabError
 from flutterlab.fem import Model, modal
@@ -43,9 +43,9 @@ RHO, XI = 1.22, 0.003
 #: Step 11a, the flat plate: B = 31 m, m = 22 740 kg/m, I = 2.47e6 kg m^2/m, f = 0.1 and 0.278 Hz.
 FLAT_PLATE = dict(B=31.0, mass=22740.0, inertia=2.47e6, omega_h=2 * np.pi * 0.1, omega_alpha=2 * np.pi * 0.278)
 
-#: The published values (data/benchmark/, read by flutterlab.iabse): U -> {mode: (f_Hz, zeta)}.
+#: The published values (data/benchmark/, read by flutterlab.paper.iabse): U -> {mode: (f_Hz, zeta)}.
 def published(step):
-    table = iabse.published_in_wind(step)
+    table = paper.iabse.published_in_wind(step)
     return {U: {r.mode: (r.f_Hz, r.damping_ratio) for r in rows.itertuples()} for U, rows in table.groupby("U")}
 
 
@@ -181,7 +181,7 @@ def test_flat_plate_matches_the_benchmark_step_11a(flat_plate_pk):
         if U <= 60:
             assert heave.loc[U, "f_Hz"] == pytest.approx(f_h, rel=0.015)
             assert heave.loc[U, "damping_ratio"] == pytest.approx(z_h, rel=0.015)
-    assert flat_plate_pk.attrs["critical"].U == pytest.approx(iabse.published_flutter_speed("11a"), rel=0.005)
+    assert flat_plate_pk.attrs["critical"].U == pytest.approx(paper.iabse.published_flutter_speed("11a"), rel=0.005)
 
 
 def test_k_sweep_damping_is_not_the_in_wind_damping(flat_plate, flat_plate_pk):
@@ -228,7 +228,7 @@ def test_storebaelt_section_matches_the_benchmark_step_11c():
     assert lateral.loc[45, "f_Hz"] == pytest.approx(f_p, rel=0.01)
     assert lateral.loc[45, "damping_ratio"] == pytest.approx(z_p, rel=0.01)
     assert not lateral.loc[60, "converged"] and "measured range" in lateral.loc[60, "status"]
-    assert table.attrs["critical"].U == pytest.approx(iabse.published_flutter_speed("11c"), rel=0.01)
+    assert table.attrs["critical"].U == pytest.approx(paper.iabse.published_flutter_speed("11c"), rel=0.01)
 
 
 def test_full_bridge_matches_the_benchmark_step_2a():
@@ -244,7 +244,7 @@ def test_full_bridge_matches_the_benchmark_step_2a():
         assert torsion.loc[U, "damping_ratio"] == pytest.approx(z, abs=0.002)
     critical = table.attrs["critical"]
     assert critical.mode == "T-S-1"
-    assert critical.U == pytest.approx(iabse.published_flutter_speed("2a"), rel=0.01)
+    assert critical.U == pytest.approx(paper.iabse.published_flutter_speed("2a"), rel=0.01)
 
 
 # ------------------------------------------------------------------ onset: p-k against the K sweep
@@ -367,7 +367,7 @@ def test_selection_and_top_level_export(flat_plate):
 
 
 def test_plot_is_readable_with_the_legend_outside(flat_plate, flat_plate_pk):
-    reference = iabse.published_in_wind("11a")
+    reference = paper.iabse.published_in_wind("11a")
     fig = plot_in_wind(flat_plate_pk, reference=reference, k_sweep=multimode(flat_plate, rho=RHO, damping=XI),
                        reference_label="IABSE TG3.1 step 11a")
     width, _ = fig.get_size_inches() * fig.dpi

@@ -85,13 +85,13 @@ def _run(notebook, parameters, results):
 
 def _table_1(results):
     """A Table 1 result as notebook 02 writes it on its defaults (computed here, not copied)."""
-    from flutterlab import examples, report
+    from flutterlab import paper
     from flutterlab.fem import Model, modal
 
     modes = modal(Model.from_json(REPOSITORY / "data" / "models" / "cantilever_airfoil.json"), 10)
-    ours = examples.frequencies_by_label(modes, ["V-1", "T-1"])
-    paper = report.paper_table("table_1").set_index("shape").loc[["V-1", "T-1"], "paper"]
-    report.save_result(report.compare("Table 1", list(paper.index), "omega (rad/s)", paper.to_numpy(),
+    ours = paper.frequencies_by_label(modes, ["V-1", "T-1"])
+    paper = paper.paper_table("table_1").set_index("shape").loc[["V-1", "T-1"], "paper"]
+    paper.save_result(paper.compare("Table 1", list(paper.index), "omega (rad/s)", paper.to_numpy(),
                                       ours.to_numpy(), 0.1), "table_1", results)
 
 

@@ -1,11 +1,11 @@
 """Every reproduced number is within its stated tolerance of the paper, from results/*.csv.
 
-The notebooks write the tables (``flutterlab.report``); ``make test`` runs this file after
+The notebooks write the tables (``flutterlab.paper``); ``make test`` runs this file after
 nbval has executed them.  Run on its own without results it skips, unless
 ``FLUTTERLAB_REQUIRE_RESULTS=1`` (as ``make test`` sets), when missing tables fail.
 
 A table is checked as what it claims to be: written by the present code and data (its provenance
-record, :func:`flutterlab.report.save_result`), not edited since (its sha256), and complete (every
+record, :func:`flutterlab.paper.save_result`), not edited since (its sha256), and complete (every
 row that data/paper/coverage.csv declares compared is there, and no other).
 """
 
@@ -17,21 +17,21 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flutterlab import examples, report
+from flutterlab import paper
 
 #: The tables the notebooks reproduce: every table of data/paper/ but those that cannot be
 #: (Table 9: the asymmetric bridge's model is not published).
-EXPECTED_TABLES = examples.expected_tables()
+EXPECTED_TABLES = paper.expected_tables()
 #: Percentage points: ten significant digits of two numbers near 100 recompute their difference to
 #: about 2e-7 points; 1e-5 is far below any printed difference (0.01 points) and above that.
 RECOMPUTED_DIFFERENCE = 1e-5
 
 
-COVERAGE = pd.read_csv(report.PAPER_TABLES / "coverage.csv", comment="#", keep_default_na=False)
+COVERAGE = pd.read_csv(paper.PAPER_TABLES / "coverage.csv", comment="#", keep_default_na=False)
 
 
 def _load(name):
-    path = report.RESULTS / f"{name}.csv"
+    path = paper.RESULTS / f"{name}.csv"
     if not path.is_file():
         if os.environ.get("FLUTTERLAB_REQUIRE_RESULTS") == "1":
             pytest.fail(f"{path} is missing: the notebook that writes it did not run or did not write it")
@@ -42,13 +42,13 @@ def _load(name):
 @pytest.mark.parametrize("name", EXPECTED_TABLES)
 def test_every_table_is_written_by_the_present_code_and_not_edited(name):
     _load(name)
-    path = report.RESULTS / f"{name}.csv"
-    record_path = report.provenance_path(path)
-    assert record_path.is_file(), f"{path} has no provenance record: not written by flutterlab.report.save_result"
+    path = paper.RESULTS / f"{name}.csv"
+    record_path = paper.provenance_path(path)
+    assert record_path.is_file(), f"{path} has no provenance record: not written by flutterlab.paper.save_result"
     record = json.loads(record_path.read_text(encoding="utf-8"))
     assert record["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest(), \
         f"{path} was changed after the notebook wrote it"
-    assert record["sources"] == report.sources_digest(), \
+    assert record["sources"] == paper.sources_digest(), \
         f"{path} is stale: the code or data changed since it was written (re-run the notebooks: make test, make book)"
 
 
@@ -74,7 +74,7 @@ def test_every_absent_row_says_why():
 @pytest.mark.parametrize("name", EXPECTED_TABLES)
 def test_every_number_is_within_its_tolerance(name):
     frame = _load(name)
-    assert list(frame.columns) == report.COLUMNS
+    assert list(frame.columns) == paper.COLUMNS
     assert len(frame) > 0
     recomputed = 100 * (frame["this_work"] - frame["paper"]) / frame["paper"]
     # the written difference is the one its two numbers make: the CSV holds 10 significant digits,
@@ -88,6 +88,6 @@ def test_every_number_is_within_its_tolerance(name):
 @pytest.mark.parametrize("name", EXPECTED_TABLES)
 def test_every_difference_above_one_percent_is_explained(name):
     frame = _load(name)
-    unexplained = frame[(frame["difference_percent"].abs() > report.EXPLAIN_ABOVE_PERCENT)
+    unexplained = frame[(frame["difference_percent"].abs() > paper.EXPLAIN_ABOVE_PERCENT)
                         & (frame["note"].str.strip() == "")]
     assert unexplained.empty, f"{name}: unexplained differences:\n{unexplained.to_string()}"

@@ -184,7 +184,7 @@ def test_example_findings_show_that_the_printed_cantilever_data_contradict_table
     import re
     from pathlib import Path
 
-    from flutterlab import Model, modal, report
+    from flutterlab import Model, modal, paper
     from flutterlab.symbolic import errata
 
     rows = {f.item: f for f in errata.example_findings()}
@@ -200,7 +200,7 @@ def test_example_findings_show_that_the_printed_cantilever_data_contradict_table
     fe = dict(zip(modes.labels, modes.omega))
     assert fe["L-1"] == pytest.approx(lateral, rel=1e-3)   # Hermite beams: converged to 1e-3 at 8 elements
     assert fe["T-1"] == pytest.approx(torsion, rel=3e-3)   # linear torsion elements: O(h^2) from above
-    table_1 = report.paper_table("table_1").set_index("shape")["paper"]
+    table_1 = paper.paper_table("table_1").set_index("shape")["paper"]
     assert lateral == pytest.approx(table_1["L-1"], rel=1e-2)
     assert torsion == pytest.approx(table_1["T-1"], rel=1e-2)
     # the printed values are far off: the consequence column states them
@@ -236,9 +236,9 @@ def test_step_1_as_printed_sums_to_a_triangular_number():
 
 def test_error_columns_use_the_printed_tables_and_both_denominators():
     """The transcribed values are those of data/paper/; the verdicts follow from arithmetic."""
-    from flutterlab import report
+    from flutterlab import paper
 
-    t6, t7 = report.paper_table("table_6"), report.paper_table("table_7").set_index(["reference", "method"])
+    t6, t7 = paper.paper_table("table_6"), paper.paper_table("table_7").set_index(["reference", "method"])
     rows = {row: (ref, x) for _, row, ref, x, _ in errata.PRINTED_ERRORS}
     assert rows["state 1, U"] == (t6.starossek_U[0], t6.paper_U[0])
     assert rows["state 2, omega"] == (t6.starossek_omega[1], t6.paper_omega[1])

@@ -5,7 +5,7 @@ Run from the repository root:
 (about 5 minutes on an idle core; 15 on the shared 2-core machine under load)
 
 Each model's first ``N_MODES`` modes are labelled like Table 8
-(:func:`flutterlab.examples.region_labels`) and compared by label with Table 8's MIDAS column.
+(:func:`flutterlab.paper.region_labels`) and compared by label with Table 8's MIDAS column.
 For every combination of the discrete and secondary unknowns (``GRID``: auxiliary piers in each
 side span and what they hold, the pylon stiffness factor, the area of the two bundle cables, the
 deck's radius of gyration) the three fundamental modes are first fitted, each by the unknown that
@@ -36,8 +36,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import build_asymmetric_cable_stayed as bridge  # noqa: E402
 
-from flutterlab import examples, modal  # noqa: E402
-from flutterlab.report import paper_table  # noqa: E402
+from flutterlab import modal, paper  # noqa: E402
+from flutterlab.paper import paper_table  # noqa: E402
 
 TABLE8 = paper_table("table_8")
 MIDAS = dict(zip(TABLE8["shape"], TABLE8["midas_2004"]))
@@ -62,7 +62,7 @@ KEY_LIMIT = 0.03
 
 
 def spans(large):
-    """The region arguments of :func:`flutterlab.examples.region_labels` for a split."""
+    """The region arguments of :func:`flutterlab.paper.region_labels` for a split."""
     x_high, x_low = large, large + bridge.MAIN_SPAN
     return dict(main_span=(x_high, x_low), side_spans={"LS": (0.0, x_high), "SS": (x_low, bridge.CABLE_STAYED_LENGTH)},
                 pylons={"HP": x_high, "LP": x_low})
@@ -76,7 +76,7 @@ def build(large, piers, pier_dofs, **options):
 def labelled(model, large, n_modes=N_MODES):
     """(labels, omega) of the first modes, labelled like Table 8."""
     modes = modal(model, n_modes)
-    table = examples.region_labels(modes, model, **spans(large))
+    table = paper.region_labels(modes, model, **spans(large))
     return list(table["label"]), modes.omega
 
 

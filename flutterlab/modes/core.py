@@ -216,7 +216,7 @@ class Modes:
 
         ``table`` has one row per mode, in order, with a ``label`` column (unique names)
         and optionally any of ``dominant``, ``symmetry``, ``ordinal`` and further columns
-        (e.g. the region labels of :func:`flutterlab.examples.region_labels`); they replace
+        (e.g. the region labels of :func:`flutterlab.paper.region_labels`); they replace
         or extend those of :attr:`table`.  Shapes and aerodynamic bases are shared.
         """
         if "label" not in table.columns or len(table) != len(self):
@@ -329,7 +329,7 @@ class Modes:
         ``coupling`` multiplies the aerodynamic terms between different DOFs: a
         bridge's pair of vertical and torsional modes of unit norm along the deck,
         whose shapes overlap by :math:`c = \int\phi_h\phi_\alpha\,ds` (Simiu and
-        Scanlan's modal integral, :func:`flutterlab.examples.modal_coupling`), is this
+        Scanlan's modal integral, :func:`flutterlab.paper.modal_coupling`), is this
         2-DOF model with ``coupling=c`` (1, the default, is the section itself).
         """
         where = "Modes.section"

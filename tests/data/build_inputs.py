@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flutterlab import FlutterDerivatives, examples
+from flutterlab import FlutterDerivatives, paper
 from flutterlab.fem import Model
 
 HERE = Path(__file__).resolve().parent
@@ -100,9 +100,9 @@ def four_mode_deck():
 
 def scaled_models():
     cantilever = Model.from_json(DATA / "models" / "cantilever_airfoil.json")
-    examples.with_scaled_sections(cantilever, J=1.3, mass=1.1).to_json(HERE / "cantilever_stiffer.json")
+    paper.with_scaled_sections(cantilever, J=1.3, mass=1.1).to_json(HERE / "cantilever_stiffer.json")
     three_span = Model.from_json(DATA / "models" / "three_span_cable_stayed.json")
-    examples.with_scaled_sections(three_span, mass=0.85, mass_inertia=0.85).to_json(HERE / "three_span_lighter.json")
+    paper.with_scaled_sections(three_span, mass=0.85, mass_inertia=0.85).to_json(HERE / "three_span_lighter.json")
 
 
 if __name__ == "__main__":

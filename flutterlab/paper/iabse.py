@@ -15,15 +15,13 @@ frequencies, generalized masses, modal aerodynamic bases and derivatives, whatev
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 
-from .errors import FlutterlabError
-
-DATA = Path(__file__).resolve().parents[1] / "data"
-BENCHMARK = DATA / "benchmark"
+from ..derivatives import FlutterDerivatives
+from ..errors import FlutterlabError
+from ..modes import Modes
+from .sources import BENCHMARK, DATA
 #: The benchmark's air density (kg/m^3) and modal damping ratio.
 RHO, DAMPING = 1.22, 0.003
 STEPS = {
@@ -54,9 +52,6 @@ def published_flutter_speed(step) -> float:
 
 def benchmark_modes(step):
     """The benchmark's structure and derivatives of a step, from the repository's data files."""
-    from .derivatives import FlutterDerivatives
-    from .modes import Modes
-
     step = _step(step)
     if step == "11a":
         return Modes.section_from_json(DATA / "modes" / "section_model.json",

@@ -16,7 +16,6 @@ r"""Helpers of the example notebooks: what reproducing the paper's tables needs 
 * :func:`onsets_against_damping`, :func:`solve_for_speed`, :func:`plot_onsets_against_damping` --
   a flutter onset as a function of the structural damping ratio, and the parameter (a damping
   ratio, a modal overlap) at which an analysis gives a printed speed (the three-span bridge's state 1);
-* :func:`summarize_results` -- the summary of every reproduced table in ``results/``.
 """
 
 from __future__ import annotations
@@ -27,18 +26,21 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.interpolate import PchipInterpolator, make_interp_spline
+from scipy.optimize import brentq
 
-from . import _validate
-from . import report
-from .conventions import DERIVATIVE_NAMES
-from .errors import AnalysisInputError, FlutterlabError, ModeSelectionError
-from .flutter.result import limiting_branch
-
-#: Tables of the paper whose structure and derivatives are unpublished (section 4.2).
-NOT_REPRODUCIBLE = ("table_9",)
-#: Published benchmark results compared besides the paper's tables (notebook 04, IABSE TG3.1:
-#: the section model, step 11c, and the 12-mode full bridge, step 2a).
-BENCHMARKS = ("iabse_step_11c", "iabse_step_2a")
+from .. import _validate
+from .._generated import section_aero_basis
+from ..conventions import DERIVATIVE_NAMES
+from ..derivatives import FlutterDerivatives
+from ..errors import AnalysisInputError, ModeSelectionError
+from ..fem import Model, Section
+from ..fem.io import model_to_dict
+from ..flutter import multimode
+from ..flutter.result import limiting_branch
+from ..modes.classification import energy_measures
+from ..modes.quadrature import station_weights
+from ..modes.shapes import COMPONENTS, DOMINANT, DeckShapes
 
 TORSION_MASS_MODELS = ("continuum", "consistent", "lumped")
 #: A motion component below this share of a mode's deck motion counts as absent (modal_coupling).
@@ -83,8 +85,6 @@ def solve_for_speed(analysis, U_target, bracket, xtol=1e-6):
     the onset speed must be monotonic in ``x`` over the bracket (Brent's method).
     Raises a clear error when the bracket does not enclose ``U_target``.
     """
-    from scipy.optimize import brentq
-
     def miss(x):
         U = _onset(analysis(x))[0]
         if not np.isfinite(U):
@@ -196,8 +196,6 @@ def modal_coupling(modes, vertical, torsional, kind="consistent") -> float:
     :func:`flutterlab.flutter.classical.scanlan_two_mode` that turns the section's two-mode
     analysis into the structure's (1 for a section model).
     """
-    from ._generated import section_aero_basis
-
     pair = modes.select([vertical, torsional])
     term = pair.aero_terms(kind)[0]
     section = np.asarray(section_aero_basis(float(term.B)))
@@ -227,9 +225,6 @@ def with_scaled_sections(model, **factors):
     mass, mass_inertia); the copy goes through the model's JSON form, so it is what a user
     editing the model file would get.
     """
-    from .fem import Model, Section
-    from .fem.io import model_to_dict
-
     fields = set(Section.__dataclass_fields__)
     unknown = sorted(set(factors) - fields)
     if unknown:
@@ -239,7 +234,7 @@ def with_scaled_sections(model, **factors):
             raise AnalysisInputError(f"with_scaled_sections: factor {name}={factor!r} must be positive")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "scaled_model.json"
-        data = model_to_dict(model, path.parent, description="scaled copy (flutterlab.examples)")
+        data = model_to_dict(model, path.parent, description="scaled copy (flutterlab.paper)")
         for section in data["sections"].values():
             for name, factor in factors.items():
                 section[name] = section[name] * factor
@@ -301,10 +296,6 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     symmetry (S/A for main-span modes only, so that Table 9's "symmetric modes" are the paper's),
     ordinal, mirror_correlation and the energy share of each region.
     """
-    from .modes.classification import energy_measures
-    from .modes.quadrature import station_weights
-    from .modes.shapes import COMPONENTS, DOMINANT, DeckShapes
-
     if modes.shapes is None:
         raise ModeSelectionError("region_labels: the modes carry no FE shapes (use flutterlab.fem.modal)")
     asm = model.assemble()
@@ -396,8 +387,6 @@ def mode_combinations(modes) -> dict[str, list[str]]:
 
 def run_combinations(modes, combinations, **multimode_options) -> dict:
     """``{name: FlutterResult}``: :func:`flutterlab.flutter.multimode` on each combination."""
-    from .flutter import multimode
-
     return {name: multimode(modes, use=list(use), **multimode_options) for name, use in combinations.items()}
 
 
@@ -469,8 +458,6 @@ INTERPOLATION_SCHEMES = ("linear", "pchip", "spline in K")
 
 
 def _scheme(name, ured, values):
-    from scipy.interpolate import PchipInterpolator, make_interp_spline
-
     if name == "linear":
         return lambda u: np.interp(u, ured, values)
     if name == "pchip":
@@ -489,8 +476,6 @@ def reinterpolated(derivatives, scheme="linear", subdivisions=24):
     (it departs from a polyline only next to its kinks).  The extrapolation policy is kept: the
     model-form uncertainty of the interpolation, measured by re-running an analysis on each.
     """
-    from .derivatives import FlutterDerivatives
-
     if derivatives.is_analytic:
         raise AnalysisInputError("reinterpolated: an analytic set has no measured points to interpolate")
     if scheme not in INTERPOLATION_SCHEMES:
@@ -518,65 +503,3 @@ def reinterpolated(derivatives, scheme="linear", subdivisions=24):
     label = "piecewise linear" if scheme == "linear" else scheme
     return FlutterDerivatives.from_frame(frame, missing=missing, extrapolate=derivatives.extrapolate,
                                          name=f"{derivatives.name}, {label}")
-
-
-# ----------------------------------------------------------------------------- summary of results
-
-def expected_tables() -> list[str]:
-    """The result tables the notebooks write on their shipped data.
-
-    The paper's tables of data/paper/ but :data:`NOT_REPRODUCIBLE`, then the published
-    benchmark comparisons :data:`BENCHMARKS`.
-    """
-    paper = sorted(p.stem for p in report.PAPER_TABLES.glob("table_*.csv") if p.stem not in NOT_REPRODUCIBLE)
-    return paper + list(BENCHMARKS)
-
-
-def _read_result(path: Path) -> pd.DataFrame:
-    try:
-        frame = pd.read_csv(path, keep_default_na=False)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as error:
-        raise FlutterlabError(f"{path}: not a readable result table ({error})") from None
-    if list(frame.columns) != report.COLUMNS:
-        raise FlutterlabError(f"{path}: columns {list(frame.columns)}; a result table has {report.COLUMNS}")
-    for column in ("paper", "this_work", "difference_percent", "tolerance_percent"):
-        values = pd.to_numeric(frame[column], errors="coerce")
-        bad = np.flatnonzero(values.isna().to_numpy())
-        if bad.size:
-            raise FlutterlabError(f"{path}: row {bad[0] + 2}, column {column}: not a number "
-                                  f"({frame[column].iloc[bad[0]]!r})")
-        frame[column] = values.astype(float)
-    return frame
-
-
-def summarize_results(results_dir=None, expected=None):
-    """``(summary, differences, missing)`` of the result tables in ``results_dir``.
-
-    The tables read are ``table_*.csv`` and the benchmark comparisons :data:`BENCHMARKS`.
-
-    ``summary``: per table the number of values, the largest |difference| (%), how many
-    differ by more than :data:`flutterlab.report.EXPLAIN_ABOVE_PERCENT`, and whether all are
-    within their stated tolerance.  ``differences``: every row above that threshold with its
-    note.  ``missing``: the ``expected`` tables (default :func:`expected_tables`) not found.
-    """
-    directory = Path(results_dir) if results_dir is not None else report.RESULTS
-    expected = expected_tables() if expected is None else list(expected)
-    paths = sorted(directory.glob("table_*.csv")) if directory.is_dir() else []
-    paths += [directory / f"{name}.csv" for name in BENCHMARKS if (directory / f"{name}.csv").is_file()]
-    frames = {p.stem: _read_result(p) for p in paths}
-    summary_rows, difference_rows = [], []
-    for name, frame in frames.items():
-        above = frame["difference_percent"].abs() > report.EXPLAIN_ABOVE_PERCENT
-        summary_rows.append({
-            "table": name, "values": len(frame),
-            "max_abs_difference_percent": float(frame["difference_percent"].abs().max()) if len(frame) else np.nan,
-            "above_1_percent": int(above.sum()),
-            "within_tolerance": bool((frame["difference_percent"].abs() <= frame["tolerance_percent"]).all()),
-        })
-        difference_rows.append(frame[above])
-    summary = pd.DataFrame(summary_rows, columns=["table", "values", "max_abs_difference_percent",
-                                                  "above_1_percent", "within_tolerance"])
-    differences = (pd.concat(difference_rows, ignore_index=True) if difference_rows
-                   else pd.DataFrame(columns=report.COLUMNS))
-    missing = [name for name in expected if name not in frames]
-    return summary, differences, missing

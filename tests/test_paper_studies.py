@@ -1,4 +1,4 @@
-"""The helpers of the example notebooks (flutterlab.examples) against independent references.
+"""The helpers of the example notebooks (flutterlab.paper) against independent references.
 
 References: the eigenproblem of a uniform torsion chain solved numerically here (scipy), the
 clamped-free beam's first eigenfunction (cos b cosh b = -1), Theodorsen's flat plate through
@@ -15,7 +15,7 @@ import scipy.linalg as la
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from flutterlab import examples, report
+from flutterlab import paper
 from flutterlab.flutter import classical
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, FlutterlabError, ModeSelectionError
@@ -59,16 +59,16 @@ def torsion_chain(n_elements, lumped):
 @pytest.mark.parametrize("mass, lumped", [("consistent", False), ("lumped", True)])
 def test_discrete_torsion_closed_forms_equal_the_chain_eigenproblem(mass, lumped):
     for N in (3, 8, 13):
-        closed = examples.torsion_frequencies(GJ, I_M, SPAN, N, n_elements=N, mass=mass)
+        closed = paper.torsion_frequencies(GJ, I_M, SPAN, N, n_elements=N, mass=mass)
         np.testing.assert_allclose(closed, torsion_chain(N, lumped), rtol=1e-10)
 
 
 def test_consistent_is_an_upper_and_lumped_a_lower_bound_converging_as_h_squared():
-    continuum = examples.torsion_frequencies(GJ, I_M, SPAN, 4)
+    continuum = paper.torsion_frequencies(GJ, I_M, SPAN, 4)
     np.testing.assert_allclose(continuum[0], np.pi / 2 * np.sqrt(GJ / (I_M * SPAN**2)), rtol=1e-14)
     errors = {}
     for mass in ("consistent", "lumped"):
-        values = [examples.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=N, mass=mass) for N in (8, 16, 32)]
+        values = [paper.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=N, mass=mass) for N in (8, 16, 32)]
         sign = 1 if mass == "consistent" else -1
         assert all(np.all(sign * (v - continuum) > 0) for v in values)
         errors[mass] = [abs(v[0] - continuum[0]) for v in values]
@@ -77,49 +77,49 @@ def test_consistent_is_an_upper_and_lumped_a_lower_bound_converging_as_h_squared
 
 
 def test_the_fe_torsion_modes_of_the_airfoil_are_the_consistent_chain(airfoil_modes):
-    fe = examples.frequencies_by_label(airfoil_modes, ["T-1", "T-2", "T-3", "T-4"]).to_numpy()
-    closed = examples.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="consistent")
+    fe = paper.frequencies_by_label(airfoil_modes, ["T-1", "T-2", "T-3", "T-4"]).to_numpy()
+    closed = paper.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="consistent")
     np.testing.assert_allclose(fe, closed, rtol=1e-9)
 
 
 def test_ge_and_tanakas_torsion_frequencies_are_the_lumped_chain():
     printed = np.array([2.152, 6.372, 10.350, 13.930])  # Ge and Tanaka (2000), the paper's Table 1
-    lumped = examples.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="lumped")
+    lumped = paper.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="lumped")
     np.testing.assert_allclose(lumped, printed, rtol=6e-4)
-    consistent = examples.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="consistent")
+    consistent = paper.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=8, mass="consistent")
     assert np.all(np.abs(consistent / printed - 1)[1:] > 0.02)  # the consistent chain is not theirs
 
 
 def test_torsion_frequencies_refuse_bad_input():
     with pytest.raises(AnalysisInputError, match="GJ"):
-        examples.torsion_frequencies(-1.0, I_M, SPAN, 2)
+        paper.torsion_frequencies(-1.0, I_M, SPAN, 2)
     with pytest.raises(AnalysisInputError, match="mass="):
-        examples.torsion_frequencies(GJ, I_M, SPAN, 2, n_elements=8, mass="diagonal")
+        paper.torsion_frequencies(GJ, I_M, SPAN, 2, n_elements=8, mass="diagonal")
     with pytest.raises(AnalysisInputError, match="n_elements"):
-        examples.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=3, mass="lumped")
+        paper.torsion_frequencies(GJ, I_M, SPAN, 4, n_elements=3, mass="lumped")
     with pytest.raises(AnalysisInputError, match="n_modes"):
-        examples.torsion_frequencies(GJ, I_M, SPAN, 0)
+        paper.torsion_frequencies(GJ, I_M, SPAN, 0)
 
 
 # ------------------------------------------------------------------------- labels, coupling, scaling
 
 def test_frequencies_by_label_follow_the_asked_order(airfoil_modes):
-    omega = examples.frequencies_by_label(airfoil_modes, ["T-4", "V-1"])
+    omega = paper.frequencies_by_label(airfoil_modes, ["T-4", "V-1"])
     assert list(omega.index) == ["T-4", "V-1"]
     assert omega["V-1"] == airfoil_modes.omega[0]
     assert omega["T-4"] == airfoil_modes.omega[airfoil_modes.labels.index("T-4")]
     with pytest.raises(ModeSelectionError, match="T-9.*compute more modes"):
-        examples.frequencies_by_label(airfoil_modes, ["V-1", "T-9"])
+        paper.frequencies_by_label(airfoil_modes, ["V-1", "T-9"])
 
 
 def test_a_section_model_has_coupling_one():
     section = Modes.section(B=WIDTH, mass=MASS, inertia=I_M, omega_h=0.9, omega_alpha=2.16,
                             derivatives=FlutterDerivatives.theodorsen())
-    assert examples.modal_coupling(section, "V-1", "T-1") == pytest.approx(1.0, rel=1e-12)
+    assert paper.modal_coupling(section, "V-1", "T-1") == pytest.approx(1.0, rel=1e-12)
 
 
 def test_two_mode_scanlan_with_the_modal_coupling_is_the_two_mode_analysis(airfoil_modes):
-    c = examples.modal_coupling(airfoil_modes, "V-1", "T-1")
+    c = paper.modal_coupling(airfoil_modes, "V-1", "T-1")
     U, omega, _ = classical.scanlan_two_mode(WIDTH, MASS, I_M, airfoil_modes.omega[0], airfoil_modes.omega[1],
                                              FlutterDerivatives.theodorsen(), rho=1.25, coupling=abs(c))
     two = multimode(airfoil_modes, use=["V-1", "T-1"]).critical
@@ -143,20 +143,20 @@ def _two_dof(xi, c=0.95):
 
 
 def test_onsets_against_damping_rise_with_damping_and_match_single_runs():
-    frame = examples.onsets_against_damping({"2-DOF": _two_dof}, [0.0, 0.0015, 0.003])
+    frame = paper.onsets_against_damping({"2-DOF": _two_dof}, [0.0, 0.0015, 0.003])
     assert list(frame.columns) == ["damping %", "U 2-DOF", "omega 2-DOF"]
     assert frame["damping %"].tolist() == pytest.approx([0.0, 0.15, 0.3])
     assert np.all(np.diff(frame["U 2-DOF"]) > 0)
     assert frame["U 2-DOF"].iloc[-1] == pytest.approx(_two_dof(0.003).critical.U, rel=1e-12)
     with pytest.raises(AnalysisInputError, match="damping"):
-        examples.onsets_against_damping({"2-DOF": _two_dof}, [-0.001])
+        paper.onsets_against_damping({"2-DOF": _two_dof}, [-0.001])
 
 
 def test_solve_for_speed_inverts_the_onset():
-    xi = examples.solve_for_speed(_two_dof, 46.0, (0.0, 0.003))
+    xi = paper.solve_for_speed(_two_dof, 46.0, (0.0, 0.003))
     assert _two_dof(xi).critical.U == pytest.approx(46.0, abs=1e-3)
     with pytest.raises(AnalysisInputError, match="do not enclose"):
-        examples.solve_for_speed(_two_dof, 80.0, (0.0, 0.003))
+        paper.solve_for_speed(_two_dof, 80.0, (0.0, 0.003))
 
 
 def continuum_coupling():
@@ -192,7 +192,7 @@ def airfoil(n_elements):
 
 def test_modal_coupling_converges_to_the_continuum_overlap():
     reference = continuum_coupling()
-    errors = [abs(abs(examples.modal_coupling(modal(airfoil(N), 2), 0, 1)) - reference) for N in (8, 16, 32)]
+    errors = [abs(abs(paper.modal_coupling(modal(airfoil(N), 2), 0, 1)) - reference) for N in (8, 16, 32)]
     # O(h^4): the torsion modes are exact at the nodes, the cubic bending shapes converge as h^4
     np.testing.assert_allclose(np.array(errors[:-1]) / np.array(errors[1:]), 16.0, rtol=0.05)
     assert errors[-1] < 1e-8
@@ -200,20 +200,20 @@ def test_modal_coupling_converges_to_the_continuum_overlap():
 
 def test_modal_coupling_refuses_a_mode_without_rotation(airfoil_modes):
     with pytest.raises(ModeSelectionError, match="no vertical motion|no rotation"):
-        examples.modal_coupling(airfoil_modes, "V-1", "V-2")
+        paper.modal_coupling(airfoil_modes, "V-1", "V-2")
 
 
 def test_scaled_sections_change_what_they_say(airfoil_modes):
     model = Model.from_json(AIRFOIL)
-    same_ratio = modal(examples.with_scaled_sections(model, J=0.1, mass_inertia=0.1), 4)
+    same_ratio = modal(paper.with_scaled_sections(model, J=0.1, mass_inertia=0.1), 4)
     np.testing.assert_allclose(same_ratio.omega, airfoil_modes.omega[:4], rtol=1e-7)
-    softer = modal(examples.with_scaled_sections(model, J=0.25), 2)
+    softer = modal(paper.with_scaled_sections(model, J=0.25), 2)
     assert softer.omega[1] == pytest.approx(airfoil_modes.omega[1] / 2, rel=1e-7)  # torsion ~ sqrt(GJ)
     assert softer.omega[0] == pytest.approx(airfoil_modes.omega[0], rel=1e-7)
     with pytest.raises(AnalysisInputError, match="unknown section properties"):
-        examples.with_scaled_sections(model, GJ=0.1)
+        paper.with_scaled_sections(model, GJ=0.1)
     with pytest.raises(AnalysisInputError, match="positive"):
-        examples.with_scaled_sections(model, J=0.0)
+        paper.with_scaled_sections(model, J=0.0)
 
 
 def test_the_flutter_speed_fixes_the_inertia_that_the_frequencies_cannot():
@@ -226,7 +226,7 @@ def test_the_flutter_speed_fixes_the_inertia_that_the_frequencies_cannot():
 # ------------------------------------------------------------------------- mode combinations
 
 def test_table_9_combinations_of_the_full_bridge(full_bridge):
-    combinations = examples.mode_combinations(full_bridge)
+    combinations = paper.mode_combinations(full_bridge)
     assert combinations["first 2 modes"] == ["L-S-1", "V-A-1"]
     assert combinations["fundamental lateral + torsional"] == ["L-S-1", "T-S-1"]
     assert combinations["fundamental vertical + torsional"] == ["V-S-1", "T-S-1"]
@@ -239,8 +239,8 @@ def test_table_9_combinations_of_the_full_bridge(full_bridge):
 
 def test_combination_table_states_no_flutter_in_words(full_bridge):
     combinations = {"vertical only": ["V-S-1", "V-A-1"], "vertical + torsional": ["V-S-1", "T-S-1"]}
-    results = examples.run_combinations(full_bridge, combinations, rho=1.22, damping=0.003)
-    table = examples.combination_table(full_bridge, combinations, results)
+    results = paper.run_combinations(full_bridge, combinations, rho=1.22, damping=0.003)
+    table = paper.combination_table(full_bridge, combinations, results)
     assert list(table["modes"]) == ["3,2", "3,9"]
     none, some = table.iloc[0], table.iloc[1]
     assert np.isnan(none["U_f"]) and none["outcome"].startswith("no flutter found: every branch searched up to")
@@ -253,7 +253,7 @@ def test_combination_table_states_no_flutter_in_words(full_bridge):
 
 def test_piecewise_linear_passes_through_the_points_and_is_straight_between():
     measured = FlutterDerivatives.from_csv(STOREBAELT)
-    linear = examples.piecewise_linear(measured)
+    linear = paper.piecewise_linear(measured)
     for index, name in ((0, "H1"), (13, "A2"), (8, "P3")):
         K, values = measured.measured(name)
         ured = 2 * np.pi / K
@@ -264,7 +264,7 @@ def test_piecewise_linear_passes_through_the_points_and_is_straight_between():
         np.testing.assert_allclose(linear.evaluate(2 * np.pi / third)[:, index], expected, atol=2e-3 * scale)
     assert linear.K_range == pytest.approx(measured.K_range)
     with pytest.raises(AnalysisInputError, match="analytic"):
-        examples.piecewise_linear(FlutterDerivatives.theodorsen())
+        paper.piecewise_linear(FlutterDerivatives.theodorsen())
 
 
 @pytest.mark.parametrize("scheme", ["pchip", "spline in K"])
@@ -272,7 +272,7 @@ def test_reinterpolated_follows_the_scheme_between_the_points(scheme):
     from scipy.interpolate import PchipInterpolator, make_interp_spline
 
     measured = FlutterDerivatives.from_csv(STOREBAELT)
-    other = examples.reinterpolated(measured, scheme)
+    other = paper.reinterpolated(measured, scheme)
     for index, name in ((2, "H3"), (13, "A2")):
         K, values = measured.measured(name)
         ured = 2 * np.pi / K
@@ -286,16 +286,16 @@ def test_reinterpolated_follows_the_scheme_between_the_points(scheme):
         np.testing.assert_allclose(other.evaluate(K)[:, index], values, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(other.evaluate(2 * np.pi / between)[:, index], reference(between), atol=1e-3 * scale)
     with pytest.raises(AnalysisInputError, match="scheme"):
-        examples.reinterpolated(measured, "akima")
+        paper.reinterpolated(measured, "akima")
 
 
 # ------------------------------------------------------------------------- summary of results
 
 def test_summary_counts_differences_and_names_missing_tables(tmp_path):
-    good = report.compare("Table 1", ["a", "b"], "omega", [1.0, 2.0], [1.001, 2.1], [0.5, 6.0],
+    good = paper.compare("Table 1", ["a", "b"], "omega", [1.0, 2.0], [1.001, 2.1], [0.5, 6.0],
                           ["", "the paper's element differs"])
-    report.save_result(good, "table_1", tmp_path)
-    summary, differences, missing = examples.summarize_results(tmp_path, expected=["table_1", "table_2"])
+    paper.save_result(good, "table_1", tmp_path)
+    summary, differences, missing = paper.summarize_results(tmp_path, expected=["table_1", "table_2"])
     row = summary.iloc[0]
     assert (row["table"], row["values"], row["above_1_percent"], row["within_tolerance"]) == ("table_1", 2, 1, True)
     assert row["max_abs_difference_percent"] == pytest.approx(5.0)
@@ -304,20 +304,20 @@ def test_summary_counts_differences_and_names_missing_tables(tmp_path):
 
 
 def test_summary_of_an_empty_or_absent_folder(tmp_path):
-    summary, differences, missing = examples.summarize_results(tmp_path / "nowhere")
+    summary, differences, missing = paper.summarize_results(tmp_path / "nowhere")
     assert summary.empty and differences.empty
-    assert missing == examples.expected_tables() and "table_9" not in missing and "table_1" in missing
+    assert missing == paper.expected_tables() and "table_9" not in missing and "table_1" in missing
 
 
 def test_summary_refuses_a_malformed_table(tmp_path):
     pd.DataFrame({"x": [1]}).to_csv(tmp_path / "table_1.csv", index=False)
     with pytest.raises(FlutterlabError, match="table_1.csv: columns"):
-        examples.summarize_results(tmp_path)
-    frame = report.compare("Table 1", ["a"], "omega", [1.0], [1.0], 0.1)
+        paper.summarize_results(tmp_path)
+    frame = paper.compare("Table 1", ["a"], "omega", [1.0], [1.0], 0.1)
     frame["paper"] = ["one"]
     frame.to_csv(tmp_path / "table_1.csv", index=False)
     with pytest.raises(FlutterlabError, match="row 2, column paper"):
-        examples.summarize_results(tmp_path)
+        paper.summarize_results(tmp_path)
 
 
 # ------------------------------------------------------------------------- region labels (Table 8)
@@ -330,7 +330,7 @@ def test_region_labels_of_a_symmetric_bridge_are_its_classification():
     classification (flutterlab.modes.classification, an independent route): prefix-free, same S/A."""
     model = Model.from_json(THREE_SPAN)
     modes = modal(model, 8)
-    table = examples.region_labels(modes, model, main_span=(130.0, 515.0),
+    table = paper.region_labels(modes, model, main_span=(130.0, 515.0),
                                    side_spans={"SS": (0.0, 130.0), "LS": (515.0, 645.0)},
                                    pylons={"HP": 130.0, "LP": 515.0})
     main = table[table["region"] == ""]
@@ -343,4 +343,4 @@ def test_region_labels_of_a_symmetric_bridge_are_its_classification():
 
 def test_region_labels_need_fe_shapes(full_bridge):
     with pytest.raises(ModeSelectionError, match="FE shapes"):
-        examples.region_labels(full_bridge, None, (0, 1), {}, {})
+        paper.region_labels(full_bridge, None, (0, 1), {}, {})

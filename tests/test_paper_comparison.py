@@ -3,68 +3,68 @@
 import pandas as pd
 import pytest
 
-from flutterlab import report
+from flutterlab import paper
 from flutterlab.errors import FlutterlabError
 
 
 def test_difference_is_relative_to_the_paper():
-    frame = report.compare("t", ["a", "b"], "U", [100.0, 50.0], [101.0, 49.5], 2.0, ["small", ""])
-    assert list(frame.columns) == report.COLUMNS
+    frame = paper.compare("t", ["a", "b"], "U", [100.0, 50.0], [101.0, 49.5], 2.0, ["small", ""])
+    assert list(frame.columns) == paper.COLUMNS
     assert frame["difference_percent"].tolist() == pytest.approx([1.0, -1.0])
 
 
 def test_an_unexplained_difference_above_one_percent_is_refused():
     with pytest.raises(FlutterlabError, match="no note explains"):
-        report.compare("Table 9", ["x"], "U", [100.0], [102.0], 5.0)
+        paper.compare("Table 9", ["x"], "U", [100.0], [102.0], 5.0)
 
 
 def test_a_difference_beyond_its_tolerance_is_refused():
     with pytest.raises(FlutterlabError, match="beyond its stated tolerance"):
-        report.compare("Table 9", ["x"], "U", [100.0], [110.0], 5.0, ["explained"])
+        paper.compare("Table 9", ["x"], "U", [100.0], [110.0], 5.0, ["explained"])
 
 
 def test_paper_tables_are_read_as_printed():
-    table = report.paper_table("table_2")
+    table = paper.paper_table("table_2")
     assert table["modes"].tolist() == [2, 3, 4, 7]
     assert table.loc[table["modes"] == 7, "paper_U"].item() == 99.12
     with pytest.raises(FlutterlabError, match="known"):
-        report.paper_table("table_42")
+        paper.paper_table("table_42")
 
 
 def test_results_round_trip(tmp_path):
-    frame = report.compare("t", ["a"], "U", [100.0], [100.5], 1.0)
-    path = report.save_result(frame, "example", tmp_path)
+    frame = paper.compare("t", ["a"], "U", [100.0], [100.5], 1.0)
+    path = paper.save_result(frame, "example", tmp_path)
     back = pd.read_csv(path, keep_default_na=False)
     assert back["this_work"].item() == 100.5
-    assert "diff %" in report.display(frame)
+    assert "diff %" in paper.display(frame)
 
 
 def test_comparisons_are_on_only_for_the_shipped_inputs(tmp_path):
-    shipped = report.DATA / "derivatives" / "storebaelt_derivatives.csv"
+    shipped = paper.DATA / "derivatives" / "storebaelt_derivatives.csv"
     files = {shipped: "derivatives/storebaelt_derivatives.csv"}
-    assert report.decide_compare(None, files=files, values={"rho": (1.25, 1.25)})
+    assert paper.decide_compare(None, files=files, values={"rho": (1.25, 1.25)})
     copy = tmp_path / "copy.csv"
     copy.write_bytes(shipped.read_bytes())
-    assert report.decide_compare(None, files={copy: "derivatives/storebaelt_derivatives.csv"})  # content decides
+    assert paper.decide_compare(None, files={copy: "derivatives/storebaelt_derivatives.csv"})  # content decides
     commented = tmp_path / "commented.csv"
     commented.write_text("# another provenance line\n" + shipped.read_text())
-    assert report.decide_compare(None, files={commented: "derivatives/storebaelt_derivatives.csv"})
+    assert paper.decide_compare(None, files={commented: "derivatives/storebaelt_derivatives.csv"})
     edited = tmp_path / "storebaelt_derivatives.csv"
     edited.write_text(shipped.read_text().replace("-4.26058", "-4.3"))
-    off = report.decide_compare(None, files={edited: "derivatives/storebaelt_derivatives.csv"})
+    off = paper.decide_compare(None, files={edited: "derivatives/storebaelt_derivatives.csv"})
     assert not off and "not data/derivatives/storebaelt_derivatives.csv" in off.reason
-    assert not report.decide_compare(None, files=files, values={"rho": (1.22, 1.25)})
-    assert not report.decide_compare(None, files={tmp_path / "absent.csv": "derivatives/storebaelt_derivatives.csv"})
-    assert report.decide_compare(True, files={edited: "derivatives/storebaelt_derivatives.csv"})
-    assert not report.decide_compare(False, files=files)
+    assert not paper.decide_compare(None, files=files, values={"rho": (1.22, 1.25)})
+    assert not paper.decide_compare(None, files={tmp_path / "absent.csv": "derivatives/storebaelt_derivatives.csv"})
+    assert paper.decide_compare(True, files={edited: "derivatives/storebaelt_derivatives.csv"})
+    assert not paper.decide_compare(False, files=files)
 
 
 def test_tables_have_the_same_text_and_html_every_time():
     frame = pd.DataFrame({"U_f": [78.123456, float("nan")], "case": ["a", "b"]})
-    shown = report.table(frame, digits=2, first=["case"])
+    shown = paper.table(frame, digits=2, first=["case"])
     assert list(shown.frame.columns) == ["case", "U_f"]
     assert repr(shown).splitlines()[1].split() == ["a", "78.12"]
     html = shown._repr_html_()
-    assert html == report.table(frame, digits=2, first=["case"])._repr_html_() and "<td>-</td>" in html
-    comparison = report.compare("t", ["a"], "U", [100.0], [100.5], 1.0)
-    assert "this work" in report.comparison_table(comparison)._repr_html_()
+    assert html == paper.table(frame, digits=2, first=["case"])._repr_html_() and "<td>-</td>" in html
+    comparison = paper.compare("t", ["a"], "U", [100.0], [100.5], 1.0)
+    assert "this work" in paper.comparison_table(comparison)._repr_html_()

@@ -1,0 +1,131 @@
+"""Side-by-side comparison of reproduced numbers with the paper's printed ones.
+
+Every reproduced table is kept in one tidy form, one row per number::
+
+    table, item, quantity, paper, this_work, difference_percent, tolerance_percent, note
+
+``difference_percent = 100 (this_work - paper) / paper``.  A difference larger than
+:data:`EXPLAIN_ABOVE_PERCENT` must come with a note that explains it, and every row
+states the tolerance it is held to; :func:`compare` refuses a table that breaks
+either rule, so a notebook cannot print an unexplained discrepancy.  The tables
+land as CSV under ``results/`` (:mod:`.results`), where the reproduction test
+reads them back.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from IPython.display import Markdown, display as show
+
+from ..errors import FlutterlabError
+from .sources import PAPER_TABLES
+
+#: Differences above this (in percent) need a written explanation.
+EXPLAIN_ABOVE_PERCENT = 1.0
+
+COLUMNS = ["table", "item", "quantity", "paper", "this_work",
+           "difference_percent", "tolerance_percent", "note"]
+
+
+def paper_table(name: str) -> pd.DataFrame:
+    """A table of the paper as printed, from ``data/paper/<name>.csv``."""
+    path = PAPER_TABLES / f"{name}.csv"
+    if not path.is_file():
+        known = sorted(p.stem for p in PAPER_TABLES.glob("*.csv"))
+        raise FlutterlabError(f"no paper table {name!r} in {PAPER_TABLES} (known: {', '.join(known)})")
+    return pd.read_csv(path, comment="#")
+
+
+def compare(table: str, item, quantity, paper, this_work, tolerance_percent, note="") -> pd.DataFrame:
+    """Tidy comparison rows; scalars broadcast against the sequences.
+
+    Raises :class:`~flutterlab.errors.FlutterlabError` when a difference above
+    :data:`EXPLAIN_ABOVE_PERCENT` has no note, or a difference exceeds its tolerance.
+    """
+    frame = pd.DataFrame({"item": item, "quantity": quantity, "paper": paper,
+                          "this_work": this_work, "tolerance_percent": tolerance_percent,
+                          "note": note}, index=None if np.ndim(item) else [0])
+    frame.insert(0, "table", table)
+    paper_values = frame["paper"].astype(float)
+    ours = frame["this_work"].astype(float)
+    frame["difference_percent"] = 100.0 * (ours - paper_values) / paper_values
+    frame["note"] = frame["note"].fillna("").astype(str)
+    frame = frame[COLUMNS]
+    for row in frame.itertuples():
+        where = f"{table}, {row.item}, {row.quantity}"
+        if not np.isfinite(row.difference_percent):
+            raise FlutterlabError(f"{where}: no number to compare (paper {row.paper}, this work {row.this_work})")
+        if abs(row.difference_percent) > EXPLAIN_ABOVE_PERCENT and not row.note.strip():
+            raise FlutterlabError(
+                f"{where}: differs from the paper by {row.difference_percent:+.2f} % and no note explains why"
+            )
+        if abs(row.difference_percent) > row.tolerance_percent:
+            raise FlutterlabError(
+                f"{where}: differs from the paper by {row.difference_percent:+.2f} %, "
+                f"beyond its stated tolerance of {row.tolerance_percent} %"
+            )
+    return frame.reset_index(drop=True)
+
+
+def _formatted(frame: pd.DataFrame, digits: int) -> pd.DataFrame:
+    shown = frame.drop(columns=["table"]).copy()
+    for column in ("paper", "this_work"):
+        shown[column] = shown[column].map(lambda v: f"{v:.{digits}f}")
+    shown["difference_percent"] = shown["difference_percent"].map(lambda v: f"{v:+.2f}")
+    # notes read from the left; pandas right-aligns text columns
+    width = int(shown["note"].str.len().max()) if len(shown) else 0
+    shown["note"] = shown["note"].str.ljust(width)
+    return shown.rename(columns={"this_work": "this work", "difference_percent": "diff %",
+                                 "tolerance_percent": "tol %"})
+
+
+def display(frame: pd.DataFrame, digits: int = 3) -> str:
+    """Fixed-format text of a comparison, for notebooks (deterministic for nbval)."""
+    shown = _formatted(frame, digits)
+    with pd.option_context("display.max_colwidth", 200, "display.width", 250):
+        return shown.to_string(index=False, justify="left")
+
+
+def remark(comparison, text: str):
+    """Show ``text`` (Markdown) only when ``comparison`` is on: prose about the shipped data.
+
+    Notebooks keep their remarks on the default data in such cells (input hidden in the book), so
+    that a run on other data does not claim things about numbers it did not compute.
+    """
+    if not comparison:
+        return None
+    show(Markdown(text))
+    return None
+
+
+class Table:
+    """A table for a notebook: HTML in the page (no index, wraps long text), fixed text for nbval.
+
+    Both forms are deterministic (no random ids, as a pandas Styler would add), so nbval can
+    compare the executed output.
+    """
+
+    def __init__(self, frame: pd.DataFrame):
+        self.frame = frame
+
+    def _repr_html_(self) -> str:
+        return self.frame.to_html(index=False, na_rep="-", border=0, classes="flutterlab-table")
+
+    def __repr__(self) -> str:
+        with pd.option_context("display.max_colwidth", 200, "display.width", 250):
+            return self.frame.to_string(index=False, na_rep="-")
+
+
+def table(frame: pd.DataFrame, digits=None, first=()) -> Table:
+    """A :class:`Table` of ``frame``: ``first`` columns moved to the front, floats rounded to ``digits``
+    (an int, or ``{column: int}``); the index is dropped (make it a column to keep it)."""
+    shown = frame[[c for c in first if c in frame.columns] + [c for c in frame.columns if c not in first]]
+    if digits is not None:
+        shown = shown.round(digits)
+    return Table(shown.reset_index(drop=True))
+
+
+def comparison_table(frame: pd.DataFrame, digits: int = 3) -> Table:
+    """A comparison of :func:`compare` as a :class:`Table`: item, quantity, paper, this work, diff %, tol %, note."""
+    return Table(_formatted(frame, digits))
