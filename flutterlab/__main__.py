@@ -1,7 +1,7 @@
-"""``python -m flutterlab``: the ``flutterlab`` command (:mod:`flutterlab.cli`)."""
+"""``python -m flutterlab``: the ``flutterlab`` command (:mod:`flutterlab.app.command`)."""
 
 import sys
 
-from flutterlab.cli import main
+from flutterlab.app.command import main
 
 sys.exit(main())

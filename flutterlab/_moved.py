@@ -25,6 +25,11 @@ MOVED = {
     "flutterlab.report": "flutterlab.paper",
     "flutterlab.examples": "flutterlab.paper",
     "flutterlab.iabse": "flutterlab.paper.iabse",
+    "flutterlab.cli": "flutterlab.app.command",
+    "flutterlab.workflow": "flutterlab.app.workflow",
+    "flutterlab.report_html": "flutterlab.app.html_report",
+    "flutterlab._papermill": "flutterlab.app.notebook",
+    "flutterlab._kernels": "flutterlab.app.kernels",
 }
 
 

@@ -1,3 +1,3 @@
-"""The notebooks' IPC kernel manager lives in the package (``flutterlab._kernels``); re-exported here."""
+"""The notebooks' IPC kernel manager lives in the package (``flutterlab.app.kernels``); re-exported here."""
 
-from flutterlab._kernels import IPCKernelManager, ThisPythonKernelManager  # noqa: F401
+from flutterlab.app.kernels import IPCKernelManager, ThisPythonKernelManager  # noqa: F401

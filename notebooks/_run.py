@@ -15,7 +15,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-from flutterlab._papermill import execute, parameter_value  # noqa: E402
+from flutterlab.app.notebook import execute, parameter_value  # noqa: E402
 
 
 def main(argv):

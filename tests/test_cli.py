@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from flutterlab.cli import main
+from flutterlab.app.command import main
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.flutter import direct, multimode
 from flutterlab.fem.io import read_model
@@ -167,7 +167,7 @@ def test_what_out_writes_is_the_analysis(tmp_path, capsys):
     import numpy as np
     import pandas as pd
 
-    from flutterlab.workflow import CSV_UNITS
+    from flutterlab.app.workflow import CSV_UNITS
 
     status, _, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--out", tmp_path], capsys)
     assert status == 0, err
@@ -253,7 +253,7 @@ def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):
     """The hints of the two errors the issue found: each names something a user can give."""
     import inspect
 
-    from flutterlab.cli import build_parser
+    from flutterlab.app.command import build_parser
     from flutterlab.modes import Modes as ModesClass
     from flutterlab.modes.io import DECK_SAMPLES_KEYS
 
@@ -319,7 +319,7 @@ def test_check_counts_the_rows_gives_units_and_a_models_frequencies(capsys):
 
 
 def test_the_verdict_without_flutter_gives_the_speed_every_branch_reached():
-    from flutterlab.workflow import verdict
+    from flutterlab.app.workflow import verdict
 
     d = FlutterDerivatives.from_csv(STOREBAELT)
     result = multimode(Modes.section_from_json(SECTION, d), K=[d.K_range[1] * 0.9, d.K_range[1]])

@@ -11,7 +11,7 @@ import warnings
 import numpy as np
 import pytest
 
-from flutterlab.cli import main
+from flutterlab.app.command import main
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import FlutterlabWarning
 from flutterlab.fem import Model, modal

@@ -1,4 +1,4 @@
-"""How notebooks/_run.py and `flutterlab report` hand parameters to a notebook (flutterlab._papermill)."""
+"""How notebooks/_run.py and `flutterlab report` hand parameters to a notebook (flutterlab.app.notebook)."""
 
 import os
 import shutil
@@ -6,7 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from flutterlab._papermill import default_results_dir, parameter_value, resolve_parameters
+from flutterlab.app.notebook import default_results_dir, parameter_value, resolve_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,6 +1,6 @@
 """``flutterlab report``: execute the report template with papermill and convert it to one HTML page.
 
-The template is the notebook ``flutterlab/templates/flutter_report.md`` (MyST text, shipped
+The template is the notebook ``flutterlab/app/templates/flutter_report.md`` (MyST text, shipped
 with the package; ``notebooks/flutter_report.md`` links to it).  It runs on an IPC kernel
 started by this very interpreter (:class:`flutterlab._kernels.ThisPythonKernelManager`),
 so no network and no installed kernel spec are needed.  The page is self-contained and
@@ -11,10 +11,14 @@ template's script tags for MathJax and require.js are dropped.
 
 from __future__ import annotations
 
+import re
 import tempfile
 from pathlib import Path
 
-from .errors import FlutterlabError
+from ..errors import FlutterlabError
+from .kernels import ThisPythonKernelManager
+from .notebook import execute
+from .workflow import parse_K, read_inputs
 
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "flutter_report.md"
 
@@ -31,8 +35,6 @@ def _bad_input_names() -> set[str]:
 def _execute(parameters, target, cwd, progress):
     from papermill.exceptions import PapermillExecutionError
 
-    from ._kernels import ThisPythonKernelManager
-    from ._papermill import execute
 
     try:
         return execute(TEMPLATE, target, parameters, cwd=cwd, kernel_manager_class=ThisPythonKernelManager,
@@ -57,7 +59,6 @@ def to_html(notebook, show_code: bool = False) -> str:
 
 def _drop_remote_scripts(html: str) -> str:
     """Without the scripts that would fetch from a CDN (MathJax, require.js, mermaid): the page is static."""
-    import re
 
     scripts = re.compile(r"<script\b[^>]*>.*?</script>", re.S)
     remote = re.compile(r"https?://|\bsrc=\"\"|mathjax", re.I)
@@ -76,9 +77,7 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
     """
     import nbformat
 
-    from .workflow import read_inputs
 
-    from .workflow import parse_K
 
     read_inputs(modes_file=modes_file, section_file=section_file, model_file=model_file,
                 derivatives_file=derivatives_file, missing=missing, extrapolate=extrapolate)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from .kernels import IPCKernelManager
 #: Parameter names with these endings are paths.
 PATH_SUFFIXES = ("_file", "_dir")
 
@@ -75,7 +76,6 @@ def execute(source, target, parameters: dict | None, *, cwd, base=None, kernel_m
     """
     import papermill
 
-    from ._kernels import IPCKernelManager
 
     base = Path.cwd() if base is None else Path(base)
     target = (base / target).resolve()

@@ -12,10 +12,21 @@ else 1.25 kg/m^3 and 0; a finite-element model file carries neither.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import AnalysisInputError, FlutterlabError
+import numpy as np
+
+from ..errors import AnalysisInputError, FlutterlabError
+from ..conventions import DERIVATIVE_NAMES
+from ..derivatives import FlutterDerivatives
+from ..fem import modal
+from ..fem.io import read_model
+from ..flutter.direct import direct
+from ..flutter.multimode import multimode
+from ..flutter.result import limiting_branch
+from ..modes import Modes
 
 #: Air density and damping ratio of a direct analysis when the caller gives none.
 MODEL_DEFAULTS = {"rho": 1.25, "damping": 0.0}
@@ -62,7 +73,6 @@ def parse_damping(text):
 
 
 def _derivatives(path, missing="error", extrapolate="raise"):
-    from .derivatives import FlutterDerivatives
 
     if path is None:
         return None
@@ -72,7 +82,6 @@ def _derivatives(path, missing="error", extrapolate="raise"):
 def parse_K(text):
     """``"0.2,2.5"`` or ``"0.2,2.5,60"`` (K_min, K_max and the number of points, geometric; 41 by
     default) -> the grid; None or "" -> None (the solver's own default grid)."""
-    import numpy as np  # here, not at the top: `flutterlab check` starts without numpy's import time
 
     if text is None or (isinstance(text, str) and not text.strip()):
         return None
@@ -113,8 +122,6 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
     derivatives = _derivatives(derivatives_file, missing, extrapolate)
     dpath = Path(derivatives_file) if derivatives_file else None
     if kind == "model":
-        from .fem import modal
-        from .fem.io import read_model
 
         model = read_model(path)
         inputs = Inputs(kind, path, derivatives, dpath, model=model)
@@ -129,7 +136,6 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
         return inputs
     if derivatives is None:
         raise AnalysisInputError(f"{path}: a {kind} file needs a derivative table (--derivatives FILE.csv)")
-    from .modes import Modes
 
     read = Modes.from_json if kind == "modes" else Modes.section_from_json
     return Inputs(kind, path, derivatives, dpath, modes=read(path, derivatives))
@@ -140,8 +146,6 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     ``K`` a grid of reduced frequencies (or its text, :func:`parse_K`), None for the solver's own."""
     # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
     # lazy attribute `direct` is that module, not the function
-    from .flutter.direct import direct
-    from .flutter.multimode import multimode
 
     use, damping, K = parse_use(use), parse_damping(damping), parse_K(K)
     if inputs.kind != "model":
@@ -219,7 +223,6 @@ def verdict(result) -> str:
     if c is not None:
         return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
                 f"K = {c.K:.4f}), on the branch of {mode_name(result, c.mode)}.")
-    from .flutter.result import limiting_branch
 
     limiting = limiting_branch(result.searched)
     if limiting is not None:
@@ -316,7 +319,6 @@ def check_file(path, missing="error", extrapolate="raise") -> list[str]:
 
 def _json_object(path) -> dict:
     """The top-level object of a JSON file, only to tell which reader it is for (the reader checks the rest)."""
-    import json
 
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -330,10 +332,7 @@ def _json_object(path) -> dict:
 
 
 def _check_derivatives(path, missing="error", extrapolate="raise") -> list[str]:
-    import numpy as np
 
-    from .conventions import DERIVATIVE_NAMES
-    from .derivatives import FlutterDerivatives
 
     fd = FlutterDerivatives.from_csv(path, missing=missing, extrapolate=extrapolate)
     lo, hi = fd.K_range
@@ -357,7 +356,6 @@ def _check_derivatives(path, missing="error", extrapolate="raise") -> list[str]:
 
 
 def _check_modes(path, kind) -> list[str]:
-    from .modes import Modes
 
     modes = Modes.from_json(path) if kind == "modes" else Modes.section_from_json(path)
     lines = [f"{path}: {'modes sampled at deck nodes' if kind == 'modes' else 'section model'}, "
@@ -376,7 +374,6 @@ CHECK_MODES = 8
 
 
 def _check_model(path) -> list[str]:
-    from .fem.io import read_model
 
     model = read_model(path)
     asm = model.assemble()
@@ -385,7 +382,6 @@ def _check_model(path) -> list[str]:
              f"{len(model.supports)} supported nodes; {asm.n} free DOFs"]
     for k, deck in enumerate(model.decks):
         lines.append(f"  deck {deck.name or k}: B = {deck.B:g} m, derivatives {deck.source or '(none)'}")
-    from .fem import modal
 
     massive = int((asm.M.diagonal() > 0).sum())
     if massive:

@@ -18,7 +18,10 @@ import argparse
 import sys
 import warnings
 
-from .errors import FlutterlabWarning
+from ..errors import FlutterlabError, FlutterlabWarning
+from .. import __version__
+from .html_report import write_report
+from .workflow import analyse, check_file, describe_inputs, describe_result, read_inputs, write_outputs
 
 EXIT_BAD_INPUT = 1
 
@@ -68,7 +71,6 @@ EXAMPLES = """examples:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
 
     parser = argparse.ArgumentParser(prog="flutterlab", description=__doc__.split("\n\n")[0], epilog=EXAMPLES,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -108,14 +110,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _inputs(args):
-    from .workflow import read_inputs
 
     return read_inputs(modes_file=args.modes, section_file=args.section, model_file=args.model,
                        derivatives_file=args.derivatives, missing=args.missing, extrapolate=args.extrapolate)
 
 
 def run_flutter(args) -> int:
-    from .workflow import analyse, describe_inputs, describe_result, write_outputs
 
     inputs = _inputs(args)
     result = analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K)
@@ -132,7 +132,6 @@ def run_report(args) -> int:
         import ipykernel, jupytext, nbconvert, papermill  # noqa: F401, E401
     except ImportError as error:
         raise OSError(f"flutterlab report needs {error.name}: pip install 'flutterlab[report]'") from None
-    from .report_html import write_report
 
     path = write_report(modes_file=args.modes, section_file=args.section, model_file=args.model,
                         derivatives_file=args.derivatives, use=args.use, rho=args.rho, damping=args.damping,
@@ -144,8 +143,6 @@ def run_report(args) -> int:
 
 
 def run_check(args) -> int:
-    from .errors import FlutterlabError
-    from .workflow import check_file
 
     status = 0
     for name in args.files:
