@@ -67,6 +67,8 @@ def viaduct(n_spans: int):
     from bench_flutter import SECTION
 
     from flutterlab.derivatives import FlutterDerivatives
+
+    from flutterlab.fem import assemble, read_model
     from flutterlab.fem import Deck, Model
 
     deck = Deck(40.0, FlutterDerivatives.theodorsen(), wind=(0.0, 1.0, 0.0))
@@ -95,7 +97,7 @@ def build(kind: str, size: int):
     if size == 1:
         from flutterlab.fem import Model
 
-        return Model.from_json(ROOT / "data" / "models" / "three_span_cable_stayed.json")
+        return read_model(ROOT / "data" / "models" / "three_span_cable_stayed.json")
     # the two-pylon bridge is the three-span one (to round-off at size 1), its stays' tensions
     # those of the r = 1 anchor spacing at every refinement
     return multi_pylon(2, size, main_spans=[three_span().MAIN_SPAN])
@@ -141,7 +143,7 @@ def one(kind: str, size: int, solver: str, grid=None) -> dict:
     c = result.critical
     onsets = result.onsets
     return {
-        "kind": kind, "size": size, "solver": solver, "n": model.assemble().n, "n_K": solved["K"],
+        "kind": kind, "size": size, "solver": solver, "n": assemble(model).n, "n_K": solved["K"],
         "per_K": solved["time"] / solved["K"], "floor": solved["floor"], "total": total,
         "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "U": None if c is None else c.U, "omega": None if c is None else c.omega,
@@ -208,7 +210,7 @@ def main(quick: bool):
     """The sizes up to QUICK_LIMIT, the comparisons, then (unless quick) the largest sizes."""
     header = (f"{'model':>14} {'DOFs':>6} {'solver':>6} {'K':>4} {'s/K':>8} {'floor':>8} {'total s':>8} "
               f"{'peak MB':>8} {'U_f':>10} {'omega_f':>8}")
-    sizes = [(kind, size, build(kind, size).assemble().n) for kind, size in SIZES]
+    sizes = [(kind, size, assemble(build(kind, size)).n) for kind, size in SIZES]
     print(header)
     rows = []
     for kind, size, n in sizes:

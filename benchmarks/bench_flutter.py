@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from flutterlab.derivatives import FlutterDerivatives
-from flutterlab.fem import Deck, Model, Section, modal
+from flutterlab.fem import assemble, Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
 from flutterlab.flutter.analysis import solve_grid
 from flutterlab.flutter.multimode import ModalProblem
@@ -78,7 +78,7 @@ def main():
     default, result = best_of(lambda: multimode(modes, damping=0.005), repeat=3)
 
     # 4. direct, 8-element cantilever (the paper's model)
-    model = Model.from_json(ROOT / "data" / "models" / "cantilever_airfoil.json")
+    model = read_model(ROOT / "data" / "models" / "cantilever_airfoil.json")
     t_direct, result_direct = best_of(lambda: direct(model), repeat=3)
 
     c = result.critical
@@ -92,7 +92,7 @@ def main():
           f"{result.branches['K'].nunique()} K solved, {len(result.onsets)} crossings; "
           f"U_f = {c.U:.4f} m/s, omega_f = {c.omega:.4f} rad/s")
     cd = result_direct.critical
-    print(f"4. direct, 8-element cantilever ({model.assemble().n} DOFs):        {t_direct:.3f} s (target < 2 s); "
+    print(f"4. direct, 8-element cantilever ({assemble(model).n} DOFs):        {t_direct:.3f} s (target < 2 s); "
           f"U_f = {cd.U:.4f} m/s, omega_f = {cd.omega:.4f} rad/s (paper, Table 3: 99.12, 1.705)")
 
 

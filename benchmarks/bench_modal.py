@@ -16,6 +16,8 @@ import time
 import numpy as np
 
 from flutterlab import Model, Section
+
+from flutterlab.fem import assemble
 from flutterlab.fem.modal import natural_modes
 
 COLUMN = Section(E=2.1e11, G=8.1e10, area=0.02, I_vertical=4e-4, I_lateral=3e-4, J=1e-4, mass=160.0,
@@ -52,7 +54,7 @@ def main():
     t0 = time.perf_counter()
     model = frame(args.bays, args.storeys)
     t1 = time.perf_counter()
-    asm = model.assemble()
+    asm = assemble(model)
     t2 = time.perf_counter()
     omega, shapes = natural_modes(asm, args.modes)
     t3 = time.perf_counter()

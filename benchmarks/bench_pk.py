@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from flutterlab import paper
-from flutterlab.fem import Model
+from flutterlab.fem import Model, read_model
 from flutterlab.flutter import direct, in_wind, in_wind_direct, multimode
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,7 +50,7 @@ def main():
     print(f"  in_wind, all branches:               {t_pk:8.3f} s  ({t_pk / t_floor:.1f} x the floor)")
     print(f"  in_wind, follow T-S-1 only:          {t_one:8.3f} s")
     print(f"  multimode (K sweep), for scale:      {t_sweep:8.3f} s")
-    model = Model.from_json(ROOT / "data" / "models" / "cantilever_airfoil.json")
+    model = read_model(ROOT / "data" / "models" / "cantilever_airfoil.json")
     t_direct_pk, _ = timed(lambda: in_wind_direct(model, np.arange(40.0, 130.01, 3.0), rho=1.25, n_branches=7))
     t_direct, _ = timed(lambda: direct(model, rho=1.25))
     print("cantilever, 48 DOFs:")

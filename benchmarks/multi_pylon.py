@@ -97,6 +97,7 @@ def multi_pylon(n_pylons: int, refinement: int = 16, main_spans=None):
     ``main_spans``: the n_pylons - 1 main spans [m], default :func:`staggered_spans`.
     """
     from flutterlab import Deck, Model
+    from flutterlab.fem import assemble
     from flutterlab.derivatives import FlutterDerivatives
 
     if n_pylons < 2:
@@ -128,7 +129,7 @@ def multi_pylon(n_pylons: int, refinement: int = 16, main_spans=None):
 
 def n_pylons_for(dofs: int, refinement: int = 16) -> int:
     """The number of pylons whose bridge has about ``dofs`` DOFs (after constraints)."""
-    two, three = (multi_pylon(n, refinement).assemble().n for n in (2, 3))
+    two, three = (assemble(multi_pylon(n, refinement)).n for n in (2, 3))
     return 2 + max(0, round((dofs - two) / (three - two)))
 
 
@@ -158,7 +159,7 @@ def well_posedness(n_pylons: int, coarse: int = 8, fine: int = 16, n_modes: int 
     elapsed = time.perf_counter() - start
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{n_pylons} pylons, main spans {', '.join(f'{s:.1f}' for s in staggered_spans(n_pylons))} m")
-    print(f"r = {fine}: {model.assemble().n} DOFs; build + modal(120) {elapsed:.1f} s, peak {peak:.0f} MB")
+    print(f"r = {fine}: {assemble(model).n} DOFs; build + modal(120) {elapsed:.1f} s, peak {peak:.0f} MB")
     for kind, (low, high) in element_lengths(model).items():
         print(f"  {kind} elements {low:.3f} to {high:.3f} m")
     omega_coarse = modal(multi_pylon(n_pylons, coarse), 10).omega

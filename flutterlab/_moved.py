@@ -15,6 +15,8 @@ import sys
 import types
 import warnings
 
+from .errors import FlutterlabDeprecationWarning
+
 #: old module -> new module
 MOVED = {
     "flutterlab.classical": "flutterlab.flutter.classical",
@@ -31,10 +33,6 @@ MOVED = {
     "flutterlab._papermill": "flutterlab.app.notebook",
     "flutterlab._kernels": "flutterlab.app.kernels",
 }
-
-
-class FlutterlabDeprecationWarning(DeprecationWarning):
-    """A name that moved in the 0.2 redesign; the message says what to use."""
 
 
 def _caller_stacklevel() -> int:

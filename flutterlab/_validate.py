@@ -8,10 +8,13 @@ subclass), with the caller's ``where`` (file, entry, node, element) in front of 
 from __future__ import annotations
 
 import difflib
+import json
 import math
 import numbers
 import os
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -135,9 +138,6 @@ def read_json(path, reader: str, error, what: str):
     of file ("a model file"); NaN and Infinity, which Python's json accepts, are refused
     with their line.
     """
-    import json
-    from pathlib import Path
-
     where = str(file_path(path, reader, error))
     try:
         text = Path(where).read_text(encoding="utf-8")
@@ -158,8 +158,6 @@ def read_json(path, reader: str, error, what: str):
 
 def json_constant(name: str, text: str) -> str:
     """The message for NaN or Infinity in a JSON file (Python's json accepts them; JSON does not)."""
-    import re
-
     found = re.search(r"(?<![\w\"])-?" + re.escape(name.lstrip("-")) + r"(?![\w\"])", text)
     line = f"line {text.count(chr(10), 0, found.start()) + 1}: " if found else ""
     return f"{line}{name} is not a number JSON allows; write a finite number"

@@ -36,3 +36,7 @@ class ModesDataError(FlutterlabError):
 
 class FlutterlabWarning(UserWarning):
     """An input flutterlab accepts but doubts (an implausible air density, say): the run goes on."""
+
+
+class FlutterlabDeprecationWarning(DeprecationWarning):
+    """A name that moved or changed in the 0.2 redesign; the message says what to use instead."""

@@ -27,7 +27,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .derivatives import FlutterDerivatives
 from .derivatives import table as _derivative_table
+from .fem import Model
+from .flutter.direct import direct
+from .flutter.multimode import multimode
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError, DerivativeDataError, FlutterlabError
 
@@ -47,8 +51,6 @@ def read_csv_with_std(path, missing="error", extrapolate="raise"):
     ``H1_std``) giving the standard deviation of each measured value, in the same rows.
     Returns ``(derivatives, {name: std array in measured order})``.
     """
-    from .derivatives import FlutterDerivatives
-
     source, (header_label, cells), rows = _derivative_table.read_csv_rows(path)
     names = [c.strip() for c in cells]
     std_columns = [i for i, n in enumerate(names) if n.endswith(STD_SUFFIX)]
@@ -157,12 +159,6 @@ class FlutterAnalysis:
         object.__setattr__(self, "options", dict(options))
 
     def __call__(self, derivatives=None, **changes):
-        from .fem import Model
-        # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
-        # lazy attribute `direct` is that module, not the function
-        from .flutter.direct import direct
-        from .flutter.multimode import multimode
-
         structure = self.structure
         if derivatives is not None:
             structure = structure.with_derivatives(derivatives)

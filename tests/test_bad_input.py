@@ -25,7 +25,7 @@ from flutterlab.conventions import DERIVATIVE_NAMES
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import (AnalysisInputError, DerivativeDataError, ExtrapolationError, FlutterlabError,
                                FlutterlabWarning, ModelError, ModeSelectionError, ModesDataError)
-from flutterlab.fem import Deck, Model, Section, modal
+from flutterlab.fem import assemble, Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
 from flutterlab.modes import Modes
 
@@ -190,14 +190,14 @@ BASE_MODEL = {
 }
 
 
-def model_case(edit, assemble=False) -> Callable[[Path], object]:
+def model_case(edit, assembled=False) -> Callable[[Path], object]:
     def run(tmp_path):
         data = copy.deepcopy(BASE_MODEL)
         text = edit(data)
         path = tmp_path / "bridge.json"
         path.write_text(text if isinstance(text, str) else json.dumps(data))
-        model = Model.from_json(path)
-        return model.assemble() if assemble else model
+        model = read_model(path)
+        return assemble(model) if assembled else model
     return run
 
 
@@ -303,18 +303,18 @@ MODEL_JSON = [
     Case("deck wind zero", model_case(setter("decks", "airfoil", "wind", value=[0, 0, 0])), ModelError,
          ("decks['airfoil']", "zero length")),
     Case("not JSON", model_case(lambda d: "{\"nodes\": [}"), ModelError, ("bridge.json", "not valid JSON", "line 1")),
-    Case("unsupported: a mechanism", model_case(lambda d: d.update(supports=[{"node": 4}]), assemble=True),
+    Case("unsupported: a mechanism", model_case(lambda d: d.update(supports=[{"node": 4}]), assembled=True),
          ModelError, ("mechanism", "node 1")),
     Case("to_json into a missing folder", lambda tmp: model_case(lambda d: None)(tmp).to_json(tmp / "no" / "m.json"),
          ModelError, ("m.json", "cannot write")),
-    Case("Model.from_json(5)", lambda tmp: Model.from_json(5), ModelError, ("Model.from_json", "file path", "int")),
-    Case("Model.from_json(missing)", lambda tmp: Model.from_json(tmp / "none.json"), ModelError,
+    Case("read_model(5)", lambda tmp: read_model(5), ModelError, ("read_model", "file path", "int")),
+    Case("read_model(missing)", lambda tmp: read_model(tmp / "none.json"), ModelError,
          ("none.json", "cannot read")),
 ]
 
 
 def test_base_model_is_valid(tmp_path):
-    asm = model_case(lambda d: None, assemble=True)(tmp_path)
+    asm = model_case(lambda d: None, assembled=True)(tmp_path)
     assert asm.n > 0
 
 
@@ -458,9 +458,9 @@ API = [
     Case("multimode(None)", lambda tmp: multimode(None), AnalysisInputError, ("multimode", "Modes", "NoneType")),
     Case("multimode(list)", lambda tmp: multimode([1.0, 2.0]), AnalysisInputError, ("multimode", "list")),
     Case("multimode(path)", lambda tmp: multimode("modes.json"), AnalysisInputError, ("Modes.from_json",)),
-    Case("direct(path)", lambda tmp: direct("model.json"), AnalysisInputError, ("direct", "Model.from_json")),
+    Case("direct(path)", lambda tmp: direct("model.json"), AnalysisInputError, ("direct", "read_model")),
     Case("direct(modes)", lambda tmp: direct(section()), AnalysisInputError, ("direct", "Modes")),
-    Case("modal(path)", lambda tmp: modal("model.json", 4), ModelError, ("modal", "Model.from_json")),
+    Case("modal(path)", lambda tmp: modal("model.json", 4), ModelError, ("modal", "read_model")),
     Case("Deck(derivatives=path)", lambda tmp: Deck(31.0, "file.csv"), ModelError,
          ("Deck", "derivatives must be a FlutterDerivatives", "from_csv")),
     Case("deck without derivatives", lambda tmp: direct(small_model(None)), ModelError,
@@ -656,7 +656,7 @@ def _entry_points():
         "fix(node)": lambda v: model().fix(v),
         "fix(dofs)": lambda v: model().fix(2, v),
         "Model(gravity)": lambda v: Model(gravity=v),
-        "Model.from_json(path)": lambda v: Model.from_json(v),
+        "read_model(path)": lambda v: read_model(v),
         "Section(E)": lambda v: Section(**{**props, "E": v}),
         "Deck(B)": lambda v: Deck(v, th),
         "Deck(derivatives)": lambda v: Deck(10.0, v),

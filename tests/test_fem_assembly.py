@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from flutterlab import Deck, Model, Section
+
+from flutterlab.fem import assemble
 from flutterlab.conventions import nodal_section_matrix, section_motion_matrix
 from flutterlab.errors import ModelError
 from flutterlab.fem.modal import natural_modes
@@ -29,7 +31,7 @@ def test_reduced_dofs_exclude_supports_and_expand_back():
     model, nodes = beam_line(2)
     model.fix(nodes[0])
     model.fix(nodes[2], "uz")
-    asm = model.assemble()
+    asm = assemble(model)
     assert asm.n == 18 - 6 - 1
     assert asm.C.shape == (18, asm.n) and asm.K.shape == (asm.n, asm.n) and asm.M.shape == (asm.n, asm.n)
     x = np.arange(1.0, asm.n + 1.0)
@@ -52,14 +54,14 @@ def test_everything_fixed_is_an_error():
     model.fix(nodes[0])
     model.fix(nodes[1])
     with pytest.raises(ModelError, match="every DOF"):
-        model.assemble()
+        assemble(model)
 
 
 def test_point_mass_and_rotary_inertia_enter_the_mass_diagonal():
     model, nodes = beam_line(1, section=MASSLESS)
     model.fix(nodes[0])
     model.add_mass(nodes[1], 250.0, inertia=(1.0, 2.0, 3.0))
-    asm = model.assemble()
+    asm = assemble(model)
     np.testing.assert_allclose(asm.M.diagonal(), [250.0] * 3 + [1.0, 2.0, 3.0])
 
 
@@ -68,7 +70,7 @@ def test_cantilever_with_tip_mass_closed_form():
     model, nodes = beam_line(3, section=MASSLESS)
     model.fix(nodes[0])
     model.add_mass(nodes[-1], 1000.0)
-    asm = model.assemble()
+    asm = assemble(model)
     omega, _ = natural_modes(asm, 2)
     expected = np.sqrt(3 * E * np.array([I_V, I_L]) / (1000.0 * 10.0 ** 3))
     np.testing.assert_allclose(np.sort(omega), np.sort(expected), rtol=1e-9)
@@ -83,7 +85,7 @@ def test_rigid_link_kinematics():
     r = np.array([1.5, -2.0, 3.0])
     slave = model.add_node(*(model.nodes[nodes[1]] + r))
     model.add_rigid_link(nodes[1], slave)
-    asm = model.assemble()
+    asm = assemble(model)
     assert asm.n == 6  # the slave adds no DOF
     rng = np.random.default_rng(3)
     q = rng.standard_normal(6)
@@ -102,7 +104,7 @@ def test_rigid_link_carries_a_point_mass_as_a_rigid_body():
     slave = model.add_node(*(model.nodes[nodes[1]] + r))
     model.add_rigid_link(nodes[1], slave)
     model.add_mass(slave, 80.0)
-    asm = model.assemble()
+    asm = assemble(model)
     skew = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
     expected = 80.0 * np.block([[np.eye(3), -skew], [skew, -skew @ skew]])
     np.testing.assert_allclose(asm.M.toarray(), expected, atol=1e-12)
@@ -117,7 +119,7 @@ def test_rigid_link_carries_motion_torsional_pendulum():
     arm = model.add_node(10.0, 0.0, 2.0)
     model.add_rigid_link(nodes[-1], arm)
     model.add_mass(arm, 300.0)
-    asm = model.assemble()
+    asm = assemble(model)
     omega, shapes = natural_modes(asm, 1)
     assert omega[0] == pytest.approx(np.sqrt(G * J / 10.0 / (300.0 * 2.0 ** 2)), rel=1e-9)
     full = asm.expand(shapes[:, 0])
@@ -133,7 +135,7 @@ def test_chained_rigid_links_compose():
     c = model.add_node(10.0, 1.0, 2.0)
     model.add_rigid_link(nodes[1], b)
     model.add_rigid_link(b, c)
-    asm = model.assemble()
+    asm = assemble(model)
     q = np.arange(1.0, 7.0)
     full = asm.expand(q)
     r = model.nodes[c] - model.nodes[nodes[1]]
@@ -146,13 +148,13 @@ def test_rigid_link_loops_and_supported_slaves_are_errors():
     model.add_rigid_link(nodes[1], nodes[2])
     model.fix(nodes[2], "uz")
     with pytest.raises(ModelError, match=f"node {nodes[2]} is the slave of a rigid link and cannot be supported"):
-        model.assemble()
+        assemble(model)
     model, nodes = beam_line(2)
     model.fix(nodes[0])
     model.add_rigid_link(nodes[1], nodes[2])
     model.add_rigid_link(nodes[2], nodes[1])
     with pytest.raises(ModelError, match="loop"):
-        model.assemble()
+        assemble(model)
 
 
 # --------------------------------------------------------------------------- releases
@@ -165,7 +167,7 @@ def test_end_moment_releases_make_a_simply_supported_span():
     first.releases, last.releases = ("ry1",), ("ry2",)
     model.fix(nodes[0])
     model.fix(nodes[-1])
-    asm = model.assemble()
+    asm = assemble(model)
     omega, shapes = natural_modes(asm, 6)
     full = asm.expand(shapes)
     vertical = omega[np.abs(full[2::6]).sum(axis=0) > np.abs(full[1::6]).sum(axis=0)]
@@ -182,7 +184,7 @@ def test_a_release_on_both_sides_of_a_node_is_a_mechanism():
     model.fix(nodes[0])
     model.fix(nodes[-1])
     with pytest.raises(ModelError, match=f"mechanism: the DOFs node {nodes[1]} rx"):
-        model.assemble()
+        assemble(model)
 
 
 # --------------------------------------------------------------------------- mechanisms
@@ -190,14 +192,14 @@ def test_a_release_on_both_sides_of_a_node_is_a_mechanism():
 def test_unsupported_model_is_a_mechanism_naming_dofs():
     model, nodes = beam_line(3)
     with pytest.raises(ModelError, match="mechanism: .* move freely .*zero pivot at node"):
-        model.assemble()
+        assemble(model)
 
 
 def test_missing_torsional_support_names_rx():
     model, nodes = beam_line(3)
     model.fix(nodes[0], "ux uy uz ry rz")
     with pytest.raises(ModelError) as info:
-        model.assemble()
+        assemble(model)
     message = str(info.value)
     assert "mechanism" in message
     assert all(f"node {n} rx" in message for n in nodes)
@@ -210,7 +212,7 @@ def test_node_with_no_element_is_a_mechanism():
     lonely = model.add_node(0.0, 5.0, 0.0)
     model.add_mass(lonely, 10.0)
     with pytest.raises(ModelError, match=f"node {lonely} ux, node {lonely} uy, node {lonely} uz have no stiffness"):
-        model.assemble()
+        assemble(model)
 
 
 def test_rotations_of_nodes_without_beams_are_dropped():
@@ -219,7 +221,7 @@ def test_rotations_of_nodes_without_beams_are_dropped():
     model.fix(nodes[0])
     lonely = model.add_node(5.0, 3.0, 0.0)
     model.fix(lonely, "ux uy uz")
-    asm = model.assemble()  # no singular rotation of `lonely` is left
+    asm = assemble(model)  # no singular rotation of `lonely` is left
     assert asm.n == 6
     assert asm.expand(np.ones(6))[asm.dof_index(lonely, "rx")] == 0
 
@@ -231,7 +233,7 @@ def test_wind_parallel_to_the_deck_axis_is_named():
     model, nodes = beam_line(2, deck=deck)
     model.fix(nodes[0])
     with pytest.raises(ModelError, match=r"element 1 \(deck beam\): the wind direction .* parallel to the deck axis"):
-        model.assemble()
+        assemble(model)
 
 
 def test_deck_stations_and_section_matrices():
@@ -243,7 +245,7 @@ def test_deck_stations_and_section_matrices():
     for a, b in zip(nodes[:-1], nodes[1:]):
         model.add_beam(a, b, SECTION, deck=deck)
     model.fix(nodes[0])
-    asm = model.assemble()
+    asm = assemble(model)
     stations = asm.deck_stations()
     assert list(stations["node"]) == nodes
     np.testing.assert_allclose(stations["s"], [0, 10, 20, 30])
@@ -265,7 +267,7 @@ def test_aero_bases_are_the_sum_of_element_matrices():
     deck = Deck(20.0, None, wind=(0.0, 1.0, 0.0))
     model, nodes = beam_line(3, length=30.0, deck=deck)
     model.fix(nodes[0])
-    asm = model.assemble()
+    asm = assemble(model)
     for kind, function in (("consistent", gen.consistent_aero_basis), ("lumped", gen.lumped_aero_basis)):
         terms = asm.aero_terms(kind)
         assert asm.aero_terms(kind) is terms  # built once
@@ -293,7 +295,7 @@ def test_two_decks_give_two_terms_and_stations():
     model.add_beam(m[0], m[1], SECTION, deck=b)
     model.fix(n[0])
     model.fix(m[0])
-    asm = model.assemble()
+    asm = assemble(model)
     assert [t.B for t in asm.aero_terms()] == [20.0, 10.0]
     stations = asm.deck_stations()
     assert list(stations["deck"]) == [0, 0, 0, 1, 1]
@@ -320,7 +322,7 @@ def test_pretensioned_cables_give_the_taut_string_frequencies():
     n, length, tension, mass_unstressed = 20, 100.0, 2.0e6, 80.0
     model, nodes = string_of_cables(n, length, tension, mass_unstressed)
     mass = mass_unstressed / (1.0 + tension / (2.0e11 * 0.01))
-    asm = model.assemble()
+    asm = assemble(model)
     assert asm.n == 3 * (n - 1)  # cable-only nodes keep their translations only
     omega, shapes = natural_modes(asm, 8)
     h = length / n
@@ -338,6 +340,6 @@ def test_cable_mass_and_tension_location_are_passed_on():
     with pytest.raises(ModelError, match="tension_at"):
         model.add_cable(nodes[0], nodes[1], area=0.01, E=2e11, tension=1e6, mass=80.0, tension_at="top")
     model.fix(nodes[0])
-    asm = string_of_cables(2, gravity=(0.0, 0.0, -9.81))[0].assemble()
+    asm = assemble(string_of_cables(2, gravity=(0.0, 0.0, -9.81))[0])
     # lumped: the middle node carries the mass of half of each element (unstressed length ~ chord)
     np.testing.assert_allclose(asm.M.diagonal()[:3], 80.0 * 50.0, rtol=2e-3)

@@ -26,6 +26,8 @@ import pytest
 from scipy.optimize import brentq
 
 from flutterlab import Model, Section, modal
+
+from flutterlab.fem import assemble, read_model
 from flutterlab.fem.modal import natural_modes
 
 E, G, AREA, I_V, I_L, J, MASS, I_M, LENGTH = 2.0e11, 8.0e10, 0.05, 2.0e-3, 7.0e-3, 1.0e-3, 400.0, 30.0, 12.0
@@ -50,7 +52,7 @@ def straight_beam(n_elements: int, supports, section=SECTION, length=LENGTH) -> 
 
 
 def frequencies_of(model, count=30):
-    asm = model.assemble()
+    asm = assemble(model)
     omega, shapes = natural_modes(asm, min(count, asm.n - 1))
     return asm, omega, shapes
 
@@ -114,7 +116,7 @@ def test_simply_supported_torsion():
 
 def test_modes_are_mass_normalized_sorted_and_deterministic():
     model = _frame(6)
-    asm = model.assemble()
+    asm = assemble(model)
     assert asm.n > 200  # exercise the ARPACK path
     omega, shapes = natural_modes(asm, 12)
     again, shapes_again = natural_modes(asm, 12)
@@ -130,7 +132,7 @@ def test_modes_are_mass_normalized_sorted_and_deterministic():
 def test_arpack_agrees_with_dense_solution():
     import scipy.linalg as la
 
-    asm = _frame(5).assemble()
+    asm = assemble(_frame(5))
     omega, _ = natural_modes(asm, 10)
     dense = np.sqrt(la.eigh(asm.K.toarray(), asm.M.toarray(), eigvals_only=True, subset_by_index=(0, 9)))
     np.testing.assert_allclose(omega, dense, rtol=1e-9)
@@ -167,7 +169,7 @@ def test_modal_returns_modes_with_omega_and_table():
 def test_n_modes_must_be_a_positive_integer():
     from flutterlab.errors import ModelError
 
-    asm = straight_beam(4, {"first": "all"}).assemble()
+    asm = assemble(straight_beam(4, {"first": "all"}))
     with pytest.raises(ModelError, match="n_modes"):
         natural_modes(asm, 0)
     with pytest.raises(ModelError, match="only"):
@@ -190,7 +192,7 @@ def airfoil_model(n_elements=8):
     from pathlib import Path
 
     path = Path(__file__).resolve().parents[1] / "data" / "models" / "cantilever_airfoil.json"
-    model = Model.from_json(path)
+    model = read_model(path)
     assert len(model.beams) == n_elements
     return model
 
@@ -264,7 +266,7 @@ def test_ge_and_tanaka_torsion_column_is_the_lumped_mass_dispersion():
 
 def test_airfoil_deck_is_aerodynamic():
     model = airfoil_model()
-    asm = model.assemble()
+    asm = assemble(model)
     terms = asm.aero_terms("consistent")
     assert len(terms) == 1 and terms[0].B == 40.0 and len(terms[0].basis) == 18
     assert all(b.shape == (asm.n, asm.n) for b in terms[0].basis)
@@ -279,7 +281,7 @@ MODELS = Path(__file__).resolve().parents[1] / "data" / "models"
 
 
 def three_span_modes():
-    model = Model.from_json(MODELS / "three_span_cable_stayed.json")
+    model = read_model(MODELS / "three_span_cable_stayed.json")
     assert len([b for b in model.beams if b.deck is not None]) == 30 and len(model.cables) == 24
     modes = modal(model, 10)
     return model, dict(zip(modes.labels, modes.omega))
@@ -332,7 +334,7 @@ def test_three_span_model_file_is_what_its_builder_writes():
     builder = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(builder)
     built = builder.build()
-    stored = Model.from_json(MODELS / "three_span_cable_stayed.json")
+    stored = read_model(MODELS / "three_span_cable_stayed.json")
     assert len(built.nodes) == len(stored.nodes) and len(built.elements) == len(stored.elements)
     np.testing.assert_allclose(modal(built, 8).omega, modal(stored, 8).omega, rtol=1e-9)
 
@@ -357,7 +359,7 @@ def asymmetric():
     from flutterlab import paper
 
     builder = _builder("build_asymmetric_cable_stayed")
-    model = Model.from_json(MODELS / "asymmetric_cable_stayed.json")
+    model = read_model(MODELS / "asymmetric_cable_stayed.json")
     modes = modal(model, 30)
     x_high, x_low = builder.LARGE_SIDE_SPAN, builder.LARGE_SIDE_SPAN + builder.MAIN_SPAN
     table = paper.region_labels(modes, model, (x_high, x_low),
@@ -411,7 +413,7 @@ def test_corrected_inertia_reproduces_the_papers_empirical_flutter_speeds():
 # --- issue 19: repeated frequencies decided by rule, not by round-off ------------------------------
 
 def _three_span():
-    return Model.from_json(MODELS / "three_span_cable_stayed.json")
+    return read_model(MODELS / "three_span_cable_stayed.json")
 
 
 def test_the_side_spans_torsion_pair_is_one_symmetric_and_one_antisymmetric_mode():
@@ -434,7 +436,7 @@ def test_any_mix_of_a_repeated_frequency_gives_the_same_modes():
     import sys
 
     modal_module = sys.modules["flutterlab.fem.modal"]  # flutterlab.fem.modal is also the function
-    asm = _three_span().assemble()
+    asm = assemble(_three_span())
     omega, shapes = natural_modes(asm, 30)
     pair = np.flatnonzero(np.isclose(omega, 8.2551, atol=1e-4))
     assert pair.size == 2

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from flutterlab import Deck, Model, Section
+
+from flutterlab.fem import assemble, read_model, write_model
 from flutterlab.errors import FlutterlabError, ModelError
 
 PROPS = dict(E=2.0e11, G=8.0e10, area=0.05, I_vertical=2e-3, I_lateral=7e-3, J=1e-3, mass=400.0, mass_inertia=30.0)
@@ -150,10 +152,10 @@ def test_assembly_is_cached_until_the_model_changes():
     model, a, b = two_node_model()
     model.add_beam(a, b, section())
     model.fix(a)
-    first = model.assemble()
-    assert model.assemble() is first
+    first = assemble(model)
+    assert assemble(model) is first
     model.add_mass(b, 100.0)
-    assert model.assemble() is not first
+    assert assemble(model) is not first
 
 
 # --------------------------------------------------------------------------- JSON
@@ -178,8 +180,8 @@ def sample_model() -> Model:
 def test_json_round_trip(tmp_path):
     model = sample_model()
     path = tmp_path / "sample.json"
-    model.to_json(path)
-    again = Model.from_json(path)
+    write_model(model, path)
+    again = read_model(path)
     assert list(again.nodes) == list(model.nodes)
     for node in model.nodes:
         np.testing.assert_array_equal(again.nodes[node], model.nodes[node])
@@ -195,7 +197,7 @@ def test_json_round_trip(tmp_path):
 
 def test_shipped_model_files_load():
     for path in sorted(MODELS.glob("*.json")):
-        model = Model.from_json(path)
+        model = read_model(path)
         assert model.elements, path
 
 
@@ -236,19 +238,19 @@ def test_bad_json_names_file_and_entry(tmp_path, mutate, message):
     data = minimal()
     mutate(data)
     with pytest.raises(ModelError, match=message):
-        Model.from_json(write(tmp_path, data))
+        read_model(write(tmp_path, data))
 
 
 def test_unreadable_and_invalid_json(tmp_path):
     with pytest.raises(ModelError, match="cannot read"):
-        Model.from_json(tmp_path / "absent.json")
+        read_model(tmp_path / "absent.json")
     path = tmp_path / "broken.json"
     path.write_text('{"nodes": [')
     with pytest.raises(ModelError, match="broken.json: not valid JSON \\(line 1"):
-        Model.from_json(path)
+        read_model(path)
     path.write_text('{"nodes": [{"x": NaN, "y": 0, "z": 0}], "elements": []}')
     with pytest.raises(FlutterlabError, match="NaN"):
-        Model.from_json(path)
+        read_model(path)
 
 
 def test_deck_derivatives_from_csv_path_relative_to_the_file(tmp_path):
@@ -258,12 +260,26 @@ def test_deck_derivatives_from_csv_path_relative_to_the_file(tmp_path):
     data = minimal()
     data["decks"] = {"main": {"B": 20.0, "derivatives": "derivs.csv", "wind": [0, 1, 0]}}
     data["elements"][0]["deck"] = "main"
-    model = Model.from_json(write(tmp_path, data))
+    model = read_model(write(tmp_path, data))
     deck = model.decks[0]
     assert deck.derivatives is not None and deck.B == 20.0
     out = tmp_path / "sub"
     out.mkdir()
-    model.to_json(out / "copy.json")
+    write_model(model, out / "copy.json")
     written = json.loads((out / "copy.json").read_text())
     assert written["decks"]["main"]["derivatives"] == "../derivs.csv"
-    assert Model.from_json(out / "copy.json").decks[0].derivatives is not None
+    assert read_model(out / "copy.json").decks[0].derivatives is not None
+
+
+def test_the_methods_of_0_1_still_work_and_say_what_to_use(tmp_path):
+    """Model.from_json, model.to_json and model.assemble() of 0.1 forward to the functions, with a warning."""
+    from flutterlab.errors import FlutterlabDeprecationWarning
+
+    path = MODELS / "cantilever_airfoil.json"
+    with pytest.warns(FlutterlabDeprecationWarning, match="read_model"):
+        old = Model.from_json(path)
+    with pytest.warns(FlutterlabDeprecationWarning, match=r"flutterlab.fem.assemble\(model\)"):
+        assert old.assemble() is assemble(old)
+    with pytest.warns(FlutterlabDeprecationWarning, match="write_model"):
+        old.to_json(tmp_path / "copy.json")
+    assert assemble(read_model(tmp_path / "copy.json")).n == assemble(read_model(path)).n

@@ -15,7 +15,7 @@ import pytest
 
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, ModelError
-from flutterlab.fem import Deck, Model, Section, modal
+from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
 from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients
 
@@ -44,7 +44,7 @@ def cantilever(n_elements=8, axis=(1.0, 0.0, 0.0), wind=(0.0, 1.0, 0.0), derivat
 
 @pytest.fixture(scope="module")
 def model():
-    return Model.from_json(MODEL)
+    return read_model(MODEL)
 
 
 @pytest.fixture(scope="module")
@@ -349,7 +349,7 @@ def test_the_three_span_direct_onset_is_its_30_mode_analysis_at_reduced_damping(
     few K around state 1, the direct onset and the 30-mode one with the same Rayleigh
     ratios agree to 1e-5, and the onset is lower than at 0.3 % (50.58 m/s in the notebook).
     """
-    model = Model.from_json(MODEL.parent / "three_span_cable_stayed.json")
+    model = read_model(MODEL.parent / "three_span_cable_stayed.json")
     modes = modal(model, 30)
     xi, K = 0.0015, np.geomspace(0.85, 1.2, 5)
     d = direct(model, rho=1.25, damping=xi, K=K, n_modes_for_damping=2).critical

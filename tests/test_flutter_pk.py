@@ -29,7 +29,7 @@ import flutterlab
 from flutterlab import paper
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, FlutterlabError
-from flutterlab.fem import Model, modal
+from flutterlab.fem import modal, Model, read_model
 from flutterlab.flutter import in_wind, multimode, plot_in_wind
 from flutterlab.flutter.pk import COLUMNS, ONSET_COLUMNS, PK_TOLERANCE, _PKProblem, onset_table
 from flutterlab.flutter.multimode import ModalProblem
@@ -272,7 +272,7 @@ def test_onset_agrees_with_the_k_sweep_on_the_iabse_full_bridge(derivatives_file
 
 
 def test_onset_agrees_with_the_k_sweep_on_the_cantilever():
-    modes = modal(Model.from_json(CANTILEVER), 7)
+    modes = modal(read_model(CANTILEVER), 7)
     table = _onsets_agree(modes, np.arange(40.0, 130.01, 3.0), rho=1.25)
     # zero structural damping: the lateral branches carry no aerodynamic damping either (Theodorsen
     # has no P*); their round-off must not be taken for onsets

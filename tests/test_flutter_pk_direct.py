@@ -13,7 +13,7 @@ import pytest
 
 import flutterlab
 from flutterlab.errors import AnalysisInputError
-from flutterlab.fem import Model, modal
+from flutterlab.fem import modal, Model, read_model
 from flutterlab.flutter import direct, in_wind, in_wind_direct
 from flutterlab.flutter.pk import COLUMNS
 
@@ -23,7 +23,7 @@ SPEEDS = np.arange(40.0, 130.01, 3.0)
 
 @pytest.fixture(scope="module")
 def model():
-    return Model.from_json(MODEL)
+    return read_model(MODEL)
 
 
 @pytest.fixture(scope="module")

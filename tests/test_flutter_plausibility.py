@@ -14,7 +14,7 @@ import pytest
 from flutterlab.app.command import main
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import FlutterlabWarning
-from flutterlab.fem import Model, modal
+from flutterlab.fem import modal, Model, read_model
 from flutterlab.flutter import multimode
 from flutterlab.flutter.plausibility import check_modes, equivalent_section
 from flutterlab.modes import Modes
@@ -42,7 +42,7 @@ def test_the_shipped_inputs_are_plausible():
     d = FlutterDerivatives.from_csv(BB3)
     assert _messages(Modes.from_json(FULL_BRIDGE_MODES, d)) == []
     assert _messages(Modes.section_from_json(SECTION_MODEL, FlutterDerivatives.from_csv(STOREBAELT))) == []
-    assert _messages(modal(Model.from_json(CANTILEVER), 8), rho=1.25) == []
+    assert _messages(modal(read_model(CANTILEVER), 8), rho=1.25) == []
 
 
 def test_a_section_models_mass_is_its_equivalent_mass():

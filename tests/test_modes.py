@@ -13,7 +13,7 @@ import scipy.sparse as sp
 from flutterlab.modes import core as modes_core
 from flutterlab.conventions import DERIVATIVE_NAMES, nodal_section_matrix
 from flutterlab.errors import AnalysisInputError, FlutterlabError, ModeSelectionError
-from flutterlab.fem import Model, modal
+from flutterlab.fem import assemble, modal, Model, read_model
 from flutterlab.modes import DeckShapes, Modes, station_gram, strip_integral
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -682,7 +682,7 @@ def test_a_model_without_deck_has_modes_but_no_aerodynamics():
         model.add_beam(a, b, section)
     model.fix(nodes[0])
     assert modal(model, 3).labels == ["mode-1", "mode-2", "mode-3"]
-    asm = model.assemble()
+    asm = assemble(model)
     from flutterlab.fem import natural_modes
 
     omega, shapes = natural_modes(asm, 3)
@@ -697,13 +697,13 @@ def test_a_cantilever_has_no_symmetric_or_antisymmetric_modes():
 
     from flutterlab import Model, modal
 
-    model = Model.from_json(Path(__file__).resolve().parents[1] / "data/models/cantilever_airfoil.json")
+    model = read_model(Path(__file__).resolve().parents[1] / "data/models/cantilever_airfoil.json")
     labels = modal(model, 8).labels
     assert labels == ["V-1", "T-1", "V-2", "T-2", "L-1", "T-3", "V-3", "T-4"]
 
 
 def test_relabel_keeps_the_modes_and_changes_the_names():
-    model = Model.from_json(Path(__file__).resolve().parents[1] / "data" / "models" / "three_span_cable_stayed.json")
+    model = read_model(Path(__file__).resolve().parents[1] / "data" / "models" / "three_span_cable_stayed.json")
     modes = modal(model, 4)
     table = pd.DataFrame({"label": ["a", "b", "c", "d"], "symmetry": ["S", "", "A", "S"]})
     renamed = modes.relabel(table)

@@ -86,9 +86,10 @@ def _run(notebook, parameters, results):
 def _table_1(results):
     """A Table 1 result as notebook 02 writes it on its defaults (computed here, not copied)."""
     from flutterlab import paper
+    from flutterlab.fem import read_model
     from flutterlab.fem import Model, modal
 
-    modes = modal(Model.from_json(REPOSITORY / "data" / "models" / "cantilever_airfoil.json"), 10)
+    modes = modal(read_model(REPOSITORY / "data" / "models" / "cantilever_airfoil.json"), 10)
     ours = paper.frequencies_by_label(modes, ["V-1", "T-1"])
     paper = paper.paper_table("table_1").set_index("shape").loc[["V-1", "T-1"], "paper"]
     paper.save_result(paper.compare("Table 1", list(paper.index), "omega (rad/s)", paper.to_numpy(),
@@ -101,7 +102,7 @@ def _stiffer_cantilever_direct(results):
     from flutterlab.flutter.direct import direct
 
     row = pd.read_csv(results / "cantilever_flutter.csv").set_index("analysis").loc["direct (all DOFs)"]
-    expected = direct(Model.from_json(DATA / "cantilever_stiffer.json"), rho=1.22, damping=0.005).critical
+    expected = direct(read_model(DATA / "cantilever_stiffer.json"), rho=1.22, damping=0.005).critical
     assert row["U_f"] == pytest.approx(expected.U, rel=1e-9)
     assert row["omega_f"] == pytest.approx(expected.omega, rel=1e-9)
 
@@ -114,7 +115,7 @@ def _lighter_three_span_onsets(results):
     from flutterlab.flutter.direct import direct
 
     onsets = pd.read_csv(results / "three_span_onsets.csv")
-    result = direct(Model.from_json(DATA / "three_span_lighter.json"), rho=1.22, damping=0.01,
+    result = direct(read_model(DATA / "three_span_lighter.json"), rho=1.22, damping=0.01,
                     K=np.geomspace(0.25, 4.0, 24), n_modes_for_damping=2)
     assert len(onsets) == len(result.onsets)
     np.testing.assert_allclose(onsets["U"], result.onsets["U"], rtol=1e-9)

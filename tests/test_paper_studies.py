@@ -19,7 +19,7 @@ from flutterlab import paper
 from flutterlab.flutter import classical
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, FlutterlabError, ModeSelectionError
-from flutterlab.fem import Deck, Model, Section, modal
+from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import multimode
 from flutterlab.modes import Modes
 
@@ -33,7 +33,7 @@ GJ, I_M, SPAN, WIDTH, MASS = 4.1e11, 5.44e6, 200.0, 40.0, 2.0e4
 
 @pytest.fixture(scope="module")
 def airfoil_modes():
-    return modal(Model.from_json(AIRFOIL), 10)
+    return modal(read_model(AIRFOIL), 10)
 
 
 @pytest.fixture(scope="module")
@@ -204,7 +204,7 @@ def test_modal_coupling_refuses_a_mode_without_rotation(airfoil_modes):
 
 
 def test_scaled_sections_change_what_they_say(airfoil_modes):
-    model = Model.from_json(AIRFOIL)
+    model = read_model(AIRFOIL)
     same_ratio = modal(paper.with_scaled_sections(model, J=0.1, mass_inertia=0.1), 4)
     np.testing.assert_allclose(same_ratio.omega, airfoil_modes.omega[:4], rtol=1e-7)
     softer = modal(paper.with_scaled_sections(model, J=0.25), 2)
@@ -328,7 +328,7 @@ THREE_SPAN = DATA / "models" / "three_span_cable_stayed.json"
 def test_region_labels_of_a_symmetric_bridge_are_its_classification():
     """On the symmetric three-span bridge the main-span modes get the labels of the symmetry-based
     classification (flutterlab.modes.classification, an independent route): prefix-free, same S/A."""
-    model = Model.from_json(THREE_SPAN)
+    model = read_model(THREE_SPAN)
     modes = modal(model, 8)
     table = paper.region_labels(modes, model, main_span=(130.0, 515.0),
                                    side_spans={"SS": (0.0, 130.0), "LS": (515.0, 645.0)},

@@ -16,7 +16,7 @@ import pytest
 
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError
-from flutterlab.fem import Model, modal
+from flutterlab.fem import modal, Model, read_model
 from flutterlab.flutter import direct, multimode
 from flutterlab.modes import Modes
 from flutterlab.sensitivity import (NEGLECTED_BY_EIGHT, _matrix_T, left_eigenvector, plot_sensitivity,
@@ -50,7 +50,7 @@ def row(table, kind, name):
 
 @pytest.fixture(scope="module")
 def cantilever():
-    model = Model.from_json(MODEL)
+    model = read_model(MODEL)
     modes = modal(model, 4).select([0, 1])
     return model, modes
 
@@ -214,7 +214,7 @@ def test_iabse_width_against_a_rewritten_model_file(iabse, tmp_path):
 
 def test_cantilever_direct_against_finite_differences(tmp_path):
     """A clean crossing: plain central differences (h = 1e-4) on a fixed K grid around the onset suffice."""
-    model = Model.from_json(MODEL)
+    model = read_model(MODEL)
     theodorsen = FlutterDerivatives.theodorsen()
     options = dict(rho=1.25, damping=0.01, K=np.geomspace(0.4, 1.2, 12))
     table = sensitivity(direct(model, **options))
@@ -229,7 +229,7 @@ def test_cantilever_direct_against_finite_differences(tmp_path):
             deck["B"] = B
         path = tmp_path / "model.json"
         path.write_text(json.dumps(data), encoding="utf-8")
-        return direct(Model.from_json(path), **options).critical.U
+        return direct(read_model(path), **options).critical.U
 
     assert row(table, "B", "B")["dU_dp"] == pytest.approx(central(U, 40.0, richardson=False), rel=AGREEMENT)
     assert table.attrs["residual"] < 1e-12

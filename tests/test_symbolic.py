@@ -11,6 +11,8 @@ import pytest
 import sympy as sp
 
 from flutterlab import _generated
+
+from flutterlab.fem import read_model
 from flutterlab.symbolic import aero, beam, errata
 from flutterlab.symbolic.shapes import L, hermite, linear, x
 
@@ -195,7 +197,7 @@ def test_example_findings_show_that_the_printed_cantilever_data_contradict_table
 
     lateral = first_number(rows["Sec. 4.1.1, lateral bending stiffness"].derived)
     torsion = first_number(rows["Sec. 4.1.1, mass moment of inertia"].derived)
-    model = Model.from_json(Path(__file__).resolve().parents[1] / "data/models/cantilever_airfoil.json")
+    model = read_model(Path(__file__).resolve().parents[1] / "data/models/cantilever_airfoil.json")
     modes = modal(model, 6)
     fe = dict(zip(modes.labels, modes.omega))
     assert fe["L-1"] == pytest.approx(lateral, rel=1e-3)   # Hermite beams: converged to 1e-3 at 8 elements

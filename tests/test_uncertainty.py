@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from flutterlab.derivatives import FlutterDerivatives
+
+from flutterlab.fem import read_model
 from flutterlab.errors import AnalysisInputError, DerivativeDataError
 from flutterlab.modes import Modes
 from flutterlab.sensitivity import sensitivity
@@ -219,7 +221,7 @@ def test_a_study_and_a_monte_carlo_on_a_finite_element_model():
     from flutterlab.flutter.direct import direct
 
     d = FlutterDerivatives.from_csv(DATA / "derivatives" / "storebaelt_derivatives.csv")
-    model = Model.from_json(DATA / "models" / "cantilever_airfoil.json").with_derivatives(d)
+    model = read_model(DATA / "models" / "cantilever_airfoil.json").with_derivatives(d)
     K = np.linspace(0.6, 0.95, 6)
     analysis = FlutterAnalysis(model, rho=1.25, K=K)
     table = study(analysis, [{"damping": 0.0}, {"damping": 0.01}], client="serial", progress=False)

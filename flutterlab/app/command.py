@@ -20,6 +20,7 @@ import warnings
 
 from ..errors import FlutterlabError, FlutterlabWarning
 from .. import __version__
+from ..defaults import AIR_DENSITY
 from .html_report import write_report
 from .workflow import analyse, check_file, describe_inputs, describe_result, read_inputs, write_outputs
 
@@ -38,7 +39,7 @@ def _structure_arguments(parser):
     parser.add_argument("--use", metavar="LABELS",
                         help="modes to combine, comma-separated labels or 0-based indices (default: all)")
     parser.add_argument("--rho", type=float, metavar="KG_M3",
-                        help="air density (default: the file's 'rho', else 1.25)")
+                        help=f"air density (default: the file's 'rho', else {AIR_DENSITY:g})")
     parser.add_argument("--damping", metavar="RATIO",
                         help="modal damping ratio, or one per mode comma-separated (default: the file's "
                              "'damping_ratio', else 0; for a model: Rayleigh through modes 1 and 2)")

@@ -20,16 +20,16 @@ import numpy as np
 
 from ..errors import AnalysisInputError, FlutterlabError
 from ..conventions import DERIVATIVE_NAMES
+from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..derivatives import FlutterDerivatives
-from ..fem import modal
-from ..fem.io import read_model
+from ..fem import assemble, modal, read_model
 from ..flutter.direct import direct
 from ..flutter.multimode import multimode
 from ..flutter.result import limiting_branch
 from ..modes import Modes
 
 #: Air density and damping ratio of a direct analysis when the caller gives none.
-MODEL_DEFAULTS = {"rho": 1.25, "damping": 0.0}
+MODEL_DEFAULTS = {"rho": AIR_DENSITY, "damping": DAMPING_RATIO}
 
 #: A structural mode "participates" when its mass-weighted share of the critical
 #: eigenvector is at least this (the largest is 1).
@@ -131,7 +131,7 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
             model._changed()
             inputs.notes.append(f"the derivatives of {dpath} replace those the model's decks name")
         if n_modes:
-            massive = int((model.assemble().M.diagonal() > 0).sum())
+            massive = int((assemble(model).M.diagonal() > 0).sum())
             inputs.modes = modal(model, min(n_modes, massive))
         return inputs
     if derivatives is None:
@@ -362,7 +362,7 @@ def _check_modes(path, kind) -> list[str]:
              f"{len(modes)} modes, B = {modes.B_ref:g} m"]
     if kind == "modes":
         lines.append(f"  {len(modes.deck_shapes.s)} deck stations over {modes.deck_shapes.s.max() - modes.deck_shapes.s.min():.6g} m")
-    lines.append(f"  rho = {modes.rho if modes.rho is not None else '(not given: 1.25)'}, "
+    lines.append(f"  rho = {modes.rho if modes.rho is not None else f'(not given: {AIR_DENSITY:g})'}, "
                  f"damping_ratio = {modes.damping_ratio if modes.damping_ratio is not None else '(not given: 0)'}")
     table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]].rename(columns=CSV_UNITS)
     lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
@@ -376,7 +376,7 @@ CHECK_MODES = 8
 def _check_model(path) -> list[str]:
 
     model = read_model(path)
-    asm = model.assemble()
+    asm = assemble(model)
     lines = [f"{path}: flutterlab model, {len(model.nodes)} nodes, {len(model.beams)} beams, "
              f"{len(model.cables)} cables, {len(model.rigid_links)} rigid links, {len(model.masses)} point masses, "
              f"{len(model.supports)} supported nodes; {asm.n} free DOFs"]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from .. import _validate
 from ..conventions import DERIVATIVE_NAMES
@@ -215,8 +216,6 @@ def parse_table(source: str, header_label: str, header: list, rows: list[Row],
 
 def frame_rows(frame) -> tuple[str, tuple[str, list], list[Row]]:
     """Header and text rows of a DataFrame (abscissa as a column or as the index name)."""
-    import pandas as pd
-
     if not isinstance(frame, pd.DataFrame):
         raise DerivativeDataError(f"from_frame needs a pandas DataFrame, got {type(frame).__name__}")
     if frame.index.name in ABSCISSAE and frame.index.name not in frame.columns:
@@ -229,8 +228,6 @@ def frame_rows(frame) -> tuple[str, tuple[str, list], list[Row]]:
 
 
 def _cell_text(value) -> str:
-    import pandas as pd
-
     if isinstance(value, (str, bool, np.bool_)):
         return str(value)  # a bool is not a number: parse_number says so, naming the cell
     if value is None or (np.ndim(value) == 0 and pd.isna(value)):

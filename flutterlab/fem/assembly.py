@@ -41,6 +41,7 @@ from .. import _generated as gen
 from ..aero import AeroTerm
 from ..conventions import NODE_DOFS, nodal_section_matrix, section_motion_matrix
 from ..errors import ModelError
+from .cable import catenary_cable_matrices
 from .model import _LOCAL_INDEX, Beam, Cable
 
 #: Scaled pivots below this mark a mechanism (the scaled stiffness has unit diagonal;
@@ -129,8 +130,6 @@ def cable_matrices(model, cable: Cable) -> tuple[np.ndarray, np.ndarray]:
     ``cable.tension_at``) under the model's gravity; its tangent stiffness holds
     the sag (Ernst) and the geometric (pretension) stiffness; the mass is lumped.
     """
-    from .cable import catenary_cable_matrices
-
     g = float(np.linalg.norm(model.gravity))
     direction = model.gravity / g if g > 0 else (0.0, 0.0, -1.0)
     return catenary_cable_matrices(
@@ -453,3 +452,11 @@ class Assembly:
             raise ModelError(f"node {_validate.show(node_id)} is not a deck node")
         direction, deck, up = self._station_direction[node_id]
         return nodal_section_matrix(direction, deck.wind, up, where=f"deck node {node_id}")
+
+
+def assemble(model) -> Assembly:
+    """Validate and assemble ``model``: its :class:`Assembly`, kept on the model until the model
+    changes (any ``add_*`` or ``fix``), so that every analysis of one model assembles it once."""
+    if model._assembly is None:
+        model._assembly = Assembly(model)
+    return model._assembly

@@ -14,6 +14,7 @@ import os
 from pathlib import Path
 
 from .. import _validate
+from ..derivatives import FlutterDerivatives
 from ..errors import FlutterlabError, ModelError
 from .model import Beam, Cable, Deck, Model, Section
 
@@ -63,7 +64,6 @@ def _load_derivatives(spec, base: Path, where: str, ctx: _Context):
         return None
     if not isinstance(spec, str):
         raise ctx.error(where, f"derivatives must be a CSV path or 'theodorsen', got {spec!r}")
-    from ..derivatives import FlutterDerivatives
     if spec.strip().lower() == "theodorsen":
         return ctx.run(where, FlutterDerivatives.theodorsen)
     path = (base / spec).resolve()
@@ -74,7 +74,7 @@ def _load_derivatives(spec, base: Path, where: str, ctx: _Context):
 
 def read_model(path) -> Model:
     """Read a :class:`Model` from a JSON file (schema in data/README.md)."""
-    where, data = _validate.read_json(path, "Model.from_json", ModelError, "a model file")
+    where, data = _validate.read_json(path, "read_model", ModelError, "a model file")
     path = Path(where)
     ctx = _Context(path)
     ctx.obj(data, "top level", _TOP_KEYS, {"nodes", "elements"})
@@ -248,7 +248,7 @@ def model_to_dict(model: Model, base: Path | None = None, description: str | Non
 
 def write_model(model: Model, path, description: str | None = None) -> None:
     """Write ``model`` to ``path`` as JSON (round-trips through :func:`read_model`)."""
-    path = Path(_validate.file_path(path, "Model.to_json", ModelError))
+    path = Path(_validate.file_path(path, "write_model", ModelError))
     data = model_to_dict(model, path.parent, description)
     try:
         path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")

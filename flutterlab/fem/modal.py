@@ -22,8 +22,10 @@ import scipy.linalg as la
 import scipy.sparse.linalg as spla
 
 from .. import _validate
+from .assembly import assemble
+from .model import Model
 from ..errors import ModelError
-from ..modes import classification
+from ..modes import Modes, classification
 from ..modes.core import _assembly_deck_shapes
 
 #: Below this many reduced DOFs the eigenproblem is solved densely.
@@ -125,12 +127,10 @@ def modal(model, n_modes: int, sigma: float | None = None):
     ``omega`` in rad/s, ascending; shapes mass-normalized on the reduced DOFs
     (``Phi^T M Phi = I``).  ``sigma`` overrides the ARPACK shift (rad^2/s^2).
     """
-    from ..modes import Modes
-
-    if not callable(getattr(model, "assemble", None)):
+    if not isinstance(model, Model):
         raise ModelError(f"modal needs a flutterlab Model, got {type(model).__name__}; read a file with "
-                         f"Model.from_json(path)")
-    asm = model.assemble()
+                         f"flutterlab.fem.read_model(path)")
+    asm = assemble(model)
     omega, shapes = natural_modes(asm, n_modes, sigma)
     # A model without a deck gets B_ref None: its modes are fine, they just carry no aerodynamics.
     return Modes.from_assembly(asm, omega, shapes, B_ref=asm.B_ref)

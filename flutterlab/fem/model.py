@@ -23,6 +23,7 @@ here) and its "lateral ``EI_y``" is our ``E * I_lateral``.
 
 from __future__ import annotations
 
+import copy
 import warnings
 from dataclasses import dataclass, fields
 
@@ -31,6 +32,7 @@ import numpy as np
 from ..conventions import NODE_DOFS
 from .. import _validate
 from ..errors import FlutterlabWarning, ModelError
+from .cable import TENSION_LOCATIONS
 from .checks import node_id as _node_id
 from .checks import positive_number as _positive
 
@@ -105,7 +107,7 @@ class Deck:
     global axes (it must not be parallel to the deck axis; checked at assembly).
     ``derivatives`` is a :class:`flutterlab.derivatives.FlutterDerivatives` (or
     ``None`` for a model used only for modal analysis); ``source`` records where
-    it came from (a CSV path or ``"theodorsen"``) for :meth:`Model.to_json`.
+    it came from (a CSV path or ``"theodorsen"``) for :func:`flutterlab.fem.write_model`.
     """
 
     def __init__(self, B, derivatives=None, wind=(0.0, 1.0, 0.0), name: str | None = None,
@@ -175,10 +177,10 @@ def parse_dofs(dofs, where: str) -> tuple[str, ...]:
 class Model:
     """A three-dimensional frame model (see the module docstring for the axes).
 
-    Build it with :meth:`add_node`, :meth:`add_beam`, :meth:`add_cable`,
-    :meth:`add_rigid_link`, :meth:`add_mass` and :meth:`fix`, or load it with
-    :meth:`from_json`.  :meth:`assemble` validates it and returns the sparse
-    system (:class:`flutterlab.fem.assembly.Assembly`).
+    Plain data: build it with :meth:`add_node`, :meth:`add_beam`, :meth:`add_cable`,
+    :meth:`add_rigid_link`, :meth:`add_mass` and :meth:`fix`, or read it with
+    :func:`flutterlab.fem.read_model`.  :func:`flutterlab.fem.assemble` validates it and
+    returns the sparse system (:class:`flutterlab.fem.assembly.Assembly`).
     """
 
     def __init__(self, gravity=(0.0, 0.0, -9.81)):
@@ -303,7 +305,6 @@ class Model:
                 raise ModelError(f"{where}: a weight needs a non-zero gravity to give a mass")
             mass = weight / g if g else 0.0
         mass = _positive(mass, "mass", where, allow_zero=True)
-        from .cable import TENSION_LOCATIONS
         _validate.choice(tension_at, tuple(TENSION_LOCATIONS), "tension_at", ModelError, where)
         return self._store(Cable(id, (n1, n2), area, E, mass, tension, str(tension_at)))
 
@@ -353,19 +354,10 @@ class Model:
                 found.append(beam.deck)
         return found
 
-    def assemble(self):
-        """Validate and assemble (cached until the model changes); see :class:`~flutterlab.fem.assembly.Assembly`."""
-        if self._assembly is None:
-            from .assembly import Assembly
-            self._assembly = Assembly(self)
-        return self._assembly
-
     def with_derivatives(self, derivatives) -> "Model":
         """A copy of the model whose decks carry other flutter derivatives: one set for every
         deck, or a list of one per deck (in :attr:`decks` order).  Studies over derivative tables
         (:mod:`flutterlab.sensitivity`, :mod:`flutterlab.uncertainty`) re-run copies, not the original."""
-        import copy
-
         # the cached assembly (with its factorizations) is not copied but rebuilt on demand
         clone = copy.deepcopy(self, memo={id(self._assembly): None})
         decks = clone.decks
@@ -376,18 +368,6 @@ class Model:
             deck.derivatives = d
         clone._changed()
         return clone
-
-    # -- JSON ---------------------------------------------------------------
-    @classmethod
-    def from_json(cls, path) -> "Model":
-        """Read a model from a JSON file (schema: data/README.md, "Model JSON schema")."""
-        from .io import read_model
-        return read_model(path)
-
-    def to_json(self, path) -> None:
-        """Write the model as JSON (schema: data/README.md)."""
-        from .io import write_model
-        write_model(self, path)
 
     def __repr__(self) -> str:
         return (f"Model({len(self.nodes)} nodes, {len(self.beams)} beams, {len(self.cables)} cables, "

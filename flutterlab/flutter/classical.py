@@ -35,6 +35,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..conventions import DERIVATIVE_NAMES
+from ..defaults import AIR_DENSITY
 from ..derivatives.closed_forms import theodorsen_function
 from .. import _validate
 from ..errors import AnalysisInputError
@@ -58,19 +59,19 @@ def _section_parameters(B, m, I_m, omega_h, omega_alpha, rho):
     return gamma, nu, mu
 
 
-def selberg(B, m, I_m, omega_h, omega_alpha, rho=1.25):
+def selberg(B, m, I_m, omega_h, omega_alpha, rho=AIR_DENSITY):
     """Selberg's flutter speed (m/s); see the module docstring for the formula."""
     gamma, nu, mu = _section_parameters(B, m, I_m, omega_h, omega_alpha, rho)
     return 0.44 * B * omega_alpha * np.sqrt((1 - gamma**2) * np.sqrt(nu) / mu)
 
 
-def rocard(B, m, I_m, omega_h, omega_alpha, rho=1.25):
+def rocard(B, m, I_m, omega_h, omega_alpha, rho=AIR_DENSITY):
     """Rocard's flutter speed (m/s); see the module docstring for the formula."""
     gamma, nu, mu = _section_parameters(B, m, I_m, omega_h, omega_alpha, rho)
     return 0.443 * B * omega_alpha * np.sqrt((1 - gamma**2) / mu * 2 * nu / (1 + nu))
 
 
-def van_der_put(B, m, I_m, omega_h, omega_alpha, rho=1.25):
+def van_der_put(B, m, I_m, omega_h, omega_alpha, rho=AIR_DENSITY):
     """Van der Put's flutter speed (m/s); see the module docstring for the formula."""
     _section_parameters(B, m, I_m, omega_h, omega_alpha, rho)
     b = B / 2
@@ -159,7 +160,7 @@ def _k_method(forces, reduced_frequencies, m, I_m, omega_h, omega_alpha, speed):
     return best
 
 
-def kloppel_thiele(B, m, I_m, omega_h, omega_alpha, rho=1.25, k_range=(0.02, 3.0), n_k=300):
+def kloppel_thiele(B, m, I_m, omega_h, omega_alpha, rho=AIR_DENSITY, k_range=(0.02, 3.0), n_k=300):
     """Exact two-degree-of-freedom flat-plate flutter speed (m/s), Kloppel and Thiele.
 
     The k-method on Theodorsen's forces (:func:`theodorsen_section_forces`): at each
@@ -176,7 +177,7 @@ def kloppel_thiele(B, m, I_m, omega_h, omega_alpha, rho=1.25, k_range=(0.02, 3.0
                      m, I_m, omega_h, omega_alpha, speed=lambda omega, k: omega * b / k)
 
 
-def scanlan_two_mode(B, m, I_m, omega_h, omega_alpha, derivatives, rho=1.25, coupling=1.0,
+def scanlan_two_mode(B, m, I_m, omega_h, omega_alpha, derivatives, rho=AIR_DENSITY, coupling=1.0,
                      K_range=None, n_K=300):
     """Two-mode flutter with Scanlan's flutter derivatives (Simiu and Scanlan 1996), k-method.
 

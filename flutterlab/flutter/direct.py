@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 import scipy.sparse as sp
 
+from ..fem.assembly import assemble
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
 from . import inputs, plausibility, projected
@@ -422,7 +423,7 @@ def _checked_inputs(model, rho, aero, damping, solver, n_branches):
         raise AnalysisInputError(f"direct: solver must be one of {SOLVERS}, got {_validate.show(solver)}")
     if n_branches is not None and not (_validate.is_integer(n_branches) and n_branches >= 1):
         raise AnalysisInputError(f"direct: n_branches must be a positive integer or None, got {_validate.show(n_branches)}")
-    asm = model.assemble()
+    asm = assemble(model)
     return model, rho, aero, damping, asm, inputs.aero_terms_present(asm.aero_terms(aero), "the model")
 
 

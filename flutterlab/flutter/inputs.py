@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import _validate
 from ..errors import AnalysisInputError, ExtrapolationError, ModelError
+from ..fem.model import Model
 
 AERO_KINDS = ("consistent", "lumped")
 
@@ -25,11 +26,11 @@ def modes_object(modes, solver: str = "multimode"):
 
 
 def model_object(model, solver: str = "direct"):
-    """A :class:`flutterlab.fem.Model` (or an object with its ``assemble``), or an error saying how to make one."""
-    if callable(getattr(model, "assemble", None)):
+    """A :class:`flutterlab.fem.Model`, or an error saying how to make one."""
+    if isinstance(model, Model):
         return model
-    hint = ("read it with Model.from_json(path)" if isinstance(model, (str, bytes)) or hasattr(model, "__fspath__")
-            else "build one with flutterlab.Model() or Model.from_json(path)")
+    hint = ("read it with flutterlab.read_model(path)" if isinstance(model, (str, bytes)) or hasattr(model, "__fspath__")
+            else "build one with flutterlab.Model() or read_model(path)")
     raise AnalysisInputError(f"{solver} needs a flutterlab Model, got {_described(model)}; {hint}")
 
 

@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from ..fem.assembly import assemble
 from ..errors import AnalysisInputError
 from . import inputs
 from .direct import rayleigh_coefficients
@@ -147,7 +148,7 @@ def in_wind_direct(model, U, rho=1.25, damping=0.0, aero="consistent", n_modes_f
     speeds = _as_speeds(U)
     if not (isinstance(n_branches, (int, np.integer)) and n_branches >= 1):
         raise AnalysisInputError(f"in_wind_direct: n_branches must be a positive integer, got {n_branches!r}")
-    asm = model.assemble()
+    asm = assemble(model)
     terms = inputs.aero_terms_present(asm.aero_terms(aero), "the model")
     massive = int(np.count_nonzero(asm.M.diagonal() > 0))
     count = min(max(n_branches, n_modes_for_damping if isinstance(n_modes_for_damping, int) else 2), massive)

@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from ..aero import AeroTerm
+from .._generated import section_aero_basis
 from .. import _validate
 from ..errors import AnalysisInputError, FlutterlabError, ModeSelectionError, ModesDataError
 from ._checks import (_as_positive, _as_shape_matrix, _as_vector, _derivatives, _nonzero_shapes, _stations_s,
@@ -66,12 +67,6 @@ class _CachedAero:
 
 def _section_basis(B: float) -> np.ndarray:
     """The section basis (18, 3, 3) of Eq. (1) from the generated code: rows L, D, M; cols h, p, alpha."""
-    try:
-        from .._generated import section_aero_basis
-    except ImportError as error:  # the generated layer is built by `python -m flutterlab.symbolic`
-        raise FlutterlabError(
-            "flutterlab._generated.section_aero_basis is missing: run `python -m flutterlab.symbolic`"
-        ) from error
     return np.asarray(section_aero_basis(float(B)), dtype=complex)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from ..errors import ModesDataError
+from ..errors import FlutterlabError, ModesDataError
 from .shapes import COMPONENTS
 
 
@@ -48,8 +48,6 @@ def _json_number(data, key, where, limit=_validate.ABSURD) -> float:
 
 def _check_settings(data, where) -> None:
     """The file's air density and damping ratio, when given, pass the solvers' plausibility checks."""
-    from ..errors import FlutterlabError
-
     try:
         if "rho" in data:
             _validate.air_density(_json_number(data, "rho", where), where)

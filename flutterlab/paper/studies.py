@@ -34,7 +34,7 @@ from .._generated import section_aero_basis
 from ..conventions import DERIVATIVE_NAMES
 from ..derivatives import FlutterDerivatives
 from ..errors import AnalysisInputError, ModeSelectionError
-from ..fem import Model, Section
+from ..fem import Section, assemble, read_model
 from ..fem.io import model_to_dict
 from ..flutter import multimode
 from ..flutter.result import limiting_branch
@@ -239,7 +239,7 @@ def with_scaled_sections(model, **factors):
             for name, factor in factors.items():
                 section[name] = section[name] * factor
         path.write_text(json.dumps(data), encoding="utf-8")
-        return Model.from_json(path)
+        return read_model(path)
 
 
 # ----------------------------------------------------------------------------- region labels (Table 8)
@@ -249,7 +249,7 @@ def _node_regions(model, main_span, side_spans, pylons, tolerance=1e-6) -> dict[
 
     Deck nodes go by their x; rigid-link slaves (stay anchorages) follow their master; every
     other node belongs to the pylon whose x it shares (to ``tolerance`` of the span)."""
-    asm = model.assemble()
+    asm = assemble(model)
     deck_nodes = set(int(n) for n in asm.deck_stations()["node"])
     span = max(abs(main_span[1] - main_span[0]), 1.0)
     region = {}
@@ -298,7 +298,7 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     """
     if modes.shapes is None:
         raise ModeSelectionError("region_labels: the modes carry no FE shapes (use flutterlab.fem.modal)")
-    asm = model.assemble()
+    asm = assemble(model)
     full = asm.expand(modes.shapes)
     energy = full * np.asarray(asm.M_full @ full)  # (6 n_nodes, m)
     region_of = _node_regions(model, main_span, side_spans, pylons)

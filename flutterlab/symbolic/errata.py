@@ -20,6 +20,10 @@ from functools import reduce
 
 import numpy as np
 import sympy as sp
+from sympy.physics.units.definitions import dimension_definitions as dimensions
+from sympy.physics.units.systems.si import dimsys_SI
+
+from ..conventions import section_motion_matrix
 
 from . import aero
 from .shapes import L
@@ -278,15 +282,13 @@ def eq12_finding() -> Finding:
     ``[A]`` is a mass (Eq. 14 adds it to ``[M]``; ``pi rho b^2 L`` is in kg), so
     ``dq A q`` is not work without ``omega^2``.
     """
-    from sympy.physics.units.definitions.dimension_definitions import length, mass, time
-    from sympy.physics.units.systems.si import dimsys_SI
-
     t, M, C, K, A, w = sp.symbols("t M C K A omega", positive=True)
     q = sp.Function("q")(t)
     derived = -M * q.diff(t, 2) - K * q - C * q.diff(t) + w**2 * A * q   # Eq. (10): dT - dV + dW_d + dW_ae
     printed = -M * q.diff(t, 2) - K * q - A * q
     eq13 = M * q.diff(t, 2) + C * q.diff(t) + K * q - w**2 * A * q
     assert sp.expand(-derived - eq13) == 0 and sp.expand(-printed - eq13) != 0
+    length, mass, time = dimensions.length, dimensions.mass, dimensions.time
     A_dimension = (mass / length**3) * length**2 * length                # rho b^2 L: a mass
     assert dimsys_SI.get_dimensional_dependencies(A_dimension) == {mass: 1}
     work = dimsys_SI.get_dimensional_dependencies(mass * length**2 / time**2)
@@ -421,8 +423,6 @@ def paper_dof_signs(up) -> dict[str, list[int]]:
     :data:`PAPER_DOFS` order; raises if a section coordinate is not +-1 times
     the paper's DOF.
     """
-    from flutterlab.conventions import section_motion_matrix
-
     T = section_motion_matrix((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), up, where="paper's element")
     signs = {}
     for group, indices in PAPER_ORDER.items():

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from flutterlab import FlutterDerivatives, paper
-from flutterlab.fem import Model
+from flutterlab.fem import Model, read_model, write_model
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE.parents[1] / "data"
@@ -99,10 +99,10 @@ def four_mode_deck():
 
 
 def scaled_models():
-    cantilever = Model.from_json(DATA / "models" / "cantilever_airfoil.json")
-    paper.with_scaled_sections(cantilever, J=1.3, mass=1.1).to_json(HERE / "cantilever_stiffer.json")
-    three_span = Model.from_json(DATA / "models" / "three_span_cable_stayed.json")
-    paper.with_scaled_sections(three_span, mass=0.85, mass_inertia=0.85).to_json(HERE / "three_span_lighter.json")
+    cantilever = read_model(DATA / "models" / "cantilever_airfoil.json")
+    write_model(paper.with_scaled_sections(cantilever, J=1.3, mass=1.1), HERE / "cantilever_stiffer.json")
+    three_span = read_model(DATA / "models" / "three_span_cable_stayed.json")
+    write_model(paper.with_scaled_sections(three_span, mass=0.85, mass_inertia=0.85), HERE / "three_span_lighter.json")
 
 
 if __name__ == "__main__":

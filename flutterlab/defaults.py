@@ -1,0 +1,11 @@
+"""Defaults shared by every analysis, in one place.
+
+The paper's examples use standard air, 1.25 kg/m^3, and no structural damping unless a model or a
+modes file says otherwise; every entry point (the solvers, the classical formulas, the command)
+takes its default from here, and says in its output which value it used.
+"""
+
+#: Air density (kg/m^3) when neither the caller nor the input file gives one.
+AIR_DENSITY = 1.25
+#: Structural damping ratio when neither the caller nor the input file gives one.
+DAMPING_RATIO = 0.0

@@ -1,0 +1,135 @@
+"""The package's shape: the layers of ARCHITECTURE.md, no import cycles, no stale names.
+
+Read from the source (tests/import_graph.py); nothing here imports the package's modules except
+to check that the names ARCHITECTURE.md gives exist.
+"""
+
+import importlib
+import json
+import re
+import subprocess
+import sys
+import warnings
+
+import pytest
+
+from import_graph import ROOT, build, strongly_connected
+
+#: The layers of ARCHITECTURE.md, lowest first; a module may import its own layer or lower ones.
+LAYERS = [
+    ["flutterlab.errors", "flutterlab.conventions", "flutterlab.defaults", "flutterlab._validate",
+     "flutterlab._moved"],
+    ["flutterlab.symbolic", "flutterlab._generated"],
+    ["flutterlab.derivatives", "flutterlab.aero"],
+    ["flutterlab.modes"],
+    ["flutterlab.fem"],
+    ["flutterlab.flutter", "flutterlab.sensitivity"],
+    ["flutterlab.uncertainty"],
+    ["flutterlab.app"],
+    ["flutterlab.paper"],
+    ["flutterlab.__main__"],
+]
+#: What may be imported inside a function: optional or heavy dependencies of single features.
+LAZY_ALLOWED = ("matplotlib", "tqdm", "distributed", "dask", "papermill", "nbconvert", "nbformat", "jupytext",
+                "IPython", "ipykernel")
+ARCHITECTURE = ROOT / "ARCHITECTURE.md"
+
+
+def layer_of(module: str) -> int:
+    for index, members in enumerate(LAYERS):
+        if any(module == m or module.startswith(m + ".") for m in members):
+            return index
+    raise AssertionError(f"{module} is in no layer of tests/test_architecture.py (and ARCHITECTURE.md)")
+
+
+@pytest.fixture(scope="module")
+def graph():
+    return build()
+
+
+def test_every_module_has_a_layer(graph):
+    for module in graph.modules:
+        if module != "flutterlab":
+            layer_of(module)
+
+
+def test_no_import_runs_upward(graph):
+    upward = [(a, b) for a, b in graph.with_function_imports().edges
+              if a != "flutterlab" and layer_of(b) > layer_of(a)]
+    assert upward == []
+
+
+def test_the_package_itself_imports_only_the_foundation(graph):
+    """``import flutterlab`` stays cheap: its names are loaded on first use."""
+    assert {b for a, b in graph.edges if a == "flutterlab"} <= set(LAYERS[0])
+
+
+def test_no_cycles_even_through_imports_inside_functions(graph):
+    assert strongly_connected(graph.with_function_imports()) == []
+
+
+def test_imports_inside_functions_are_only_optional_heavy_dependencies(graph):
+    lazy = [(module, target, line) for module, target, line in graph.function_imports
+            if target.startswith("flutterlab") or target.split(".")[0] not in LAZY_ALLOWED]
+    assert lazy == []
+
+
+def test_the_tool_knows_nothing_of_the_paper(graph):
+    paper = layer_of("flutterlab.paper")
+    users = {a for a, b in graph.with_function_imports().edges if b.startswith("flutterlab.paper")}
+    assert {layer_of(a) for a in users} <= {paper, layer_of("flutterlab.__main__")}
+
+
+def _named_in_architecture():
+    text = ARCHITECTURE.read_text()
+    paths = set(re.findall(r"\bflutterlab/[\w/]*\w(?:\.py)?/?", text))
+    dotted = set(re.findall(r"\bflutterlab(?:\.[A-Za-z_]\w*)+", text))
+    return sorted(paths), sorted(dotted)
+
+
+def test_every_path_in_architecture_exists():
+    paths, _ = _named_in_architecture()
+    assert paths, "ARCHITECTURE.md names no module"
+    assert [p for p in paths if not (ROOT / p).exists()] == []
+
+
+def test_every_dotted_name_in_architecture_exists():
+    _, dotted = _named_in_architecture()
+    missing = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an old, forwarded name counts as stale
+        for name in dotted:
+            parts = name.split(".")
+            for cut in range(len(parts), 0, -1):
+                try:
+                    obj = importlib.import_module(".".join(parts[:cut]))
+                    break
+                except ImportError:
+                    continue
+            try:
+                for attribute in parts[cut:]:
+                    obj = getattr(obj, attribute)
+            except AttributeError:
+                missing.append(name)
+    assert missing == []
+
+
+def test_old_module_paths_forward_with_a_warning_that_names_the_new_one():
+    """Each old path, imported in a fresh interpreter, works, warns, and names its new home."""
+    from flutterlab._moved import MOVED
+
+    script = ("import importlib, json, warnings\n"
+              "from flutterlab._moved import MOVED\n"
+              "seen = {}\n"
+              "for old in MOVED:\n"
+              "    with warnings.catch_warnings(record=True) as caught:\n"
+              "        warnings.simplefilter('always')\n"
+              "        module = importlib.import_module(old)\n"
+              "    seen[old] = [type(w.message).__name__ + ': ' + str(w.message) for w in caught] + [bool(dir(module))]\n"
+              "print(json.dumps(seen))\n")
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    seen = json.loads(result.stdout)
+    for old, new in MOVED.items():
+        *messages, has_names = seen[old]
+        assert has_names and any(m.startswith("FlutterlabDeprecationWarning") and new in m for m in messages), old
