@@ -16,8 +16,9 @@ parts:
       - file: executed/01_flutter_derivatives
       - file: executed/02_cantilever_airfoil
       - file: executed/03_three_span_cable_stayed
-      - file: executed/06_asymmetric_cable_stayed
-      - file: executed/04_full_bridge_iabse
+      - file: executed/04_asymmetric_cable_stayed
+      - file: executed/05_full_bridge_iabse
+      - file: executed/06_in_wind_iabse
       - file: executed/07_sensitivity
       - file: executed/99_summary
   - caption: Using it

@@ -48,17 +48,22 @@ CASES = {
         "03_three_span_cable_stayed", {"model_file": REPOSITORY / "data" / "models" / "cantilever_airfoil.json",
                                        "damping": 0.0, "n_modes": 8, "n_K": 24},
         ["three_span_onsets.csv"]),
-    "04 own 4-mode deck and section model; derivatives on round Ured: no flutter in range": (
-        "04_full_bridge_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
+    "05 own 4-mode deck and section model; derivatives on round Ured: no flutter in range": (
+        "05_full_bridge_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
                                  "derivatives_file": DATA / "quasi_steady_round_ured.csv",
                                  "section_derivatives_file": DATA / "quasi_steady_round_ured.csv"},
         ["full_bridge_combinations.csv", "full_bridge_section_models.csv", "full_bridge_sensitivity.csv"]),
-    "04 benchmark bridge, Storebaelt perturbed (v), bluff deck as the alternative, rho = 1.25": (
-        "04_full_bridge_iabse", {"derivatives_file": DATA / "storebaelt_perturbed_v.csv", "rho": 1.25,
+    "05 benchmark bridge, Storebaelt perturbed (v), bluff deck as the alternative, rho = 1.25": (
+        "05_full_bridge_iabse", {"derivatives_file": DATA / "storebaelt_perturbed_v.csv", "rho": 1.25,
                                  "alternative_derivatives_file": DATA / "quasi_steady_bluff_k.csv"},
         ["full_bridge_combinations.csv", "full_bridge_section_models.csv", "full_bridge_sensitivity.csv"]),
-    "06 the asymmetric bridge with 20 modes, 0.5 % damping": (
-        "06_asymmetric_cable_stayed", {"n_modes": 20, "damping": 0.005, "run_direct": False}, ["asymmetric_combinations.csv"]),
+    "04 the asymmetric bridge with 20 modes, 0.5 % damping": (
+        "04_asymmetric_cable_stayed", {"n_modes": 20, "damping": 0.005, "run_direct": False}, ["asymmetric_combinations.csv"]),
+    "06 own 4-mode deck and section model, other derivatives: no benchmark step, nothing compared": (
+        "06_in_wind_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
+                             "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
+                             "alternative_derivatives_file": DATA / "quasi_steady_round_ured.csv", "rho": 1.25},
+        []),
     "07 own 4-mode deck, Storebaelt perturbed (v); round-Ured set as the second: no flutter in range": (
         "07_sensitivity", {"modes_file": DATA / "four_mode_deck.json", "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
                            "alternative_derivatives_file": DATA / "quasi_steady_round_ured.csv", "rho": 1.25,
@@ -86,19 +91,18 @@ def _run(notebook, parameters, results):
 def _table_1(results):
     """A Table 1 result as notebook 02 writes it on its defaults (computed here, not copied)."""
     from flutterlab import paper
-    from flutterlab.fem import read_model
-    from flutterlab.fem import Model, modal
+    from flutterlab.fem import modal, read_model
 
     modes = modal(read_model(REPOSITORY / "data" / "models" / "cantilever_airfoil.json"), 10)
     ours = paper.frequencies_by_label(modes, ["V-1", "T-1"])
-    paper = paper.paper_table("table_1").set_index("shape").loc[["V-1", "T-1"], "paper"]
-    paper.save_result(paper.compare("Table 1", list(paper.index), "omega (rad/s)", paper.to_numpy(),
-                                      ours.to_numpy(), 0.1), "table_1", results)
+    printed = paper.paper_table("table_1").set_index("shape").loc[["V-1", "T-1"], "paper"]
+    paper.save_result(paper.compare("Table 1", list(printed.index), "omega (rad/s)", printed.to_numpy(),
+                                    ours.to_numpy(), 0.1), "table_1", results)
 
 
 def _stiffer_cantilever_direct(results):
     """Notebook 02's direct row is the direct analysis of the given model, rho and damping."""
-    from flutterlab.fem import Model
+    from flutterlab.fem import read_model
     from flutterlab.flutter.direct import direct
 
     row = pd.read_csv(results / "cantilever_flutter.csv").set_index("analysis").loc["direct (all DOFs)"]
@@ -111,7 +115,7 @@ def _lighter_three_span_onsets(results):
     """Notebook 03's onsets are those of the direct analysis of the given model, grid and damping."""
     import numpy as np
 
-    from flutterlab.fem import Model
+    from flutterlab.fem import read_model
     from flutterlab.flutter.direct import direct
 
     onsets = pd.read_csv(results / "three_span_onsets.csv")
