@@ -68,3 +68,22 @@ def test_tables_have_the_same_text_and_html_every_time():
     assert html == paper.table(frame, digits=2, first=["case"])._repr_html_() and "<td>-</td>" in html
     comparison = paper.compare("t", ["a"], "U", [100.0], [100.5], 1.0)
     assert "this work" in paper.comparison_table(comparison)._repr_html_()
+
+
+def test_reproduce_computes_writes_and_shows_only_when_the_comparison_is_on(tmp_path):
+    calls = []
+
+    def rows():
+        calls.append(1)
+        return [paper.compare("Table X", ["a"], "U (m/s)", [100.0], [100.2], 0.5),
+                paper.compare("Table X", ["b"], "U (m/s)", [50.0], [50.0], 0.1)]
+
+    off = paper.Comparison(False, "other inputs")
+    assert paper.reproduce(off, "table_x", rows, tmp_path) is None
+    assert calls == [] and not (tmp_path / "table_x.csv").exists()
+    shown = paper.reproduce(paper.Comparison(True, "shipped"), "table_x", rows, tmp_path, digits=1)
+    written = pd.read_csv(tmp_path / "table_x.csv")
+    assert calls == [1] and list(written["item"]) == ["a", "b"]
+    assert written["difference_percent"].iloc[0] == pytest.approx(0.2)
+    assert paper.provenance_path(tmp_path / "table_x.csv").is_file()
+    assert "100.2" in repr(shown)

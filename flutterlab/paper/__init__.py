@@ -16,7 +16,7 @@ from . import iabse
 from .comparison import (COLUMNS, EXPLAIN_ABOVE_PERCENT, Table, compare, comparison_table, display,
                          paper_table, remark, table)
 from .results import (BENCHMARKS, NOT_REPRODUCIBLE, SOURCE_PATTERNS, expected_tables, provenance_path,
-                      save_result, sources_digest, summarize_results)
+                      reproduce, save_result, sources_digest, summarize_results)
 from .sources import (BENCHMARK, DATA, PAPER_TABLES, REPOSITORY, RESULTS, Comparison, decide_compare,
                       is_shipped, shipped)
 from .studies import (INTERPOLATION_SCHEMES, NEGLIGIBLE_SHARE, TORSION_MASS_MODELS, combination_table,

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import FlutterlabError
-from .comparison import COLUMNS, EXPLAIN_ABOVE_PERCENT
+from .comparison import COLUMNS, EXPLAIN_ABOVE_PERCENT, Table, comparison_table
 from .sources import PAPER_TABLES, REPOSITORY, RESULTS
 
 #: Tables of the paper whose structure and derivatives are unpublished (section 4.2).
@@ -54,6 +54,24 @@ def save_result(frame: pd.DataFrame, name: str, directory=None) -> Path:
               "sources": sources_digest()}
     provenance_path(path).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
     return path
+
+
+def reproduce(comparison, name: str, rows, results_dir=None, digits: int = 3) -> Table | None:
+    """One reproduced table in one call, and nothing at all on inputs that are not the paper's.
+
+    ``comparison`` is a notebook's :func:`~flutterlab.paper.decide_compare`; ``rows`` a callable
+    that returns the comparison rows (a frame of :func:`~flutterlab.paper.compare`, or a list of
+    them).  It is called only when the comparison is on, so that a run on other data computes
+    nothing it could not compare; the rows are written to ``results_dir/<name>.csv`` with their
+    provenance (:func:`save_result`) and returned as a table for the page.  Off: ``None``.
+    """
+    if not comparison:
+        return None
+    frame = rows()
+    if isinstance(frame, (list, tuple)):
+        frame = pd.concat(frame, ignore_index=True)
+    save_result(frame, name, results_dir)
+    return comparison_table(frame, digits)
 
 
 def expected_tables() -> list[str]:
