@@ -1,11 +1,13 @@
-"""Render every page of the built book in headless Chromium and fail on a MathJax error.
+"""Render every page of the built book in headless Chromium; fail on a MathJax error or a page that scrolls sideways.
 
 ``python book/check_pages.py [book/_build/html] [--screenshots DIR]``
 
 Each page is loaded with ``chromium --headless --dump-dom`` and a virtual-time budget long enough
 for MathJax to typeset it; the DOM after typesetting is searched for MathJax's error marks
 (``mjx-merror`` elements, ``merror`` in the assistive MathML, the text "Math input error") and for
-TeX left untypeset.  With ``--screenshots`` each page is also saved as a PNG 1280 px wide, to look
+TeX left untypeset.  Each page is also laid out 1280 px wide, and every code block, output,
+table or equation wider than its box (a horizontal scroll bar) is reported with its first characters:
+a reader at 1280 px must not need to scroll sideways.  With ``--screenshots`` each page is also saved as a PNG 1280 px wide, to look
 at.  Exits 1 listing the pages and their errors; 0 when every page is clean.  Chromium is Debian's
 ``chromium`` package (``apt-get install chromium``).
 """
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import html
+import json
 import re
 import shutil
 import subprocess
@@ -26,6 +29,31 @@ ERROR_MARKS = (re.compile(r"<mjx-merror\b[^>]*>(.*?)</mjx-merror>", re.S),
                re.compile(r"<merror\b[^>]*>(.*?)</merror>", re.S),
                re.compile(r"Math input error", re.S))
 BUDGET_MS = 10000
+WIDTH = 1280
+#: Run in the page once MathJax has typeset it: the elements wider than their box, written into the DOM.
+OVERFLOW_SCRIPT = """
+<script>
+window.addEventListener("load", function () {
+  var ready = (window.MathJax && MathJax.startup && MathJax.startup.promise) || Promise.resolve();
+  ready.then(function () {
+    var wide = [];
+    document.querySelectorAll("pre, div.highlight, div.output, div.cell_output, table, mjx-container, .math, "
+                              + "div.pst-scrollable-table-container, div.table-wrapper").forEach(function (el) {
+      var style = getComputedStyle(el);
+      if (el.offsetParent !== null && el.scrollWidth > el.clientWidth + 2
+          && (style.overflowX === "auto" || style.overflowX === "scroll")) {
+        wide.push(el.tagName.toLowerCase() + ": " + (el.textContent || "").trim().replace(/\\s+/g, " ").slice(0, 70));
+      }
+    });
+    if (document.documentElement.scrollWidth > window.innerWidth + 2) { wide.push("the page itself"); }
+    var mark = document.createElement("pre");
+    mark.id = "flutterlab-overflow";
+    mark.textContent = JSON.stringify(wide);
+    document.body.appendChild(mark);
+  });
+});
+</script>
+"""
 
 
 def chromium() -> str:
@@ -60,6 +88,20 @@ def errors_in(dom: str) -> list[str]:
     return found
 
 
+def overflowing(page: Path, profile: Path) -> list[str]:
+    """The elements of ``page`` wider than their box at 1280 px (a copy of the page with a measuring script)."""
+    probe = page.with_name(f".overflow-probe-{page.name}")
+    probe.write_text(page.read_text(encoding="utf-8").replace("</body>", OVERFLOW_SCRIPT + "</body>"), encoding="utf-8")
+    try:
+        dom = _run([f"--window-size={WIDTH},900", "--dump-dom", probe.resolve().as_uri()], profile)
+    finally:
+        probe.unlink()
+    found = re.search(r'<pre id="flutterlab-overflow">(.*?)</pre>', dom, re.S)
+    if not found:
+        return ["the overflow probe did not run within the time budget"]
+    return [f"wider than the page at {WIDTH} px: {item}" for item in json.loads(html.unescape(found.group(1)))]
+
+
 def screenshot(page: Path, target: Path, profile: Path, height: int = 6000) -> None:
     _run([f"--screenshot={target}", f"--window-size=1280,{height}", "--hide-scrollbars", page.resolve().as_uri()],
          profile)
@@ -75,6 +117,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("root", nargs="?", default=str(Path(__file__).resolve().parent / "_build" / "html"))
     parser.add_argument("--screenshots", help="also save a 1280 px wide PNG of each page here")
+    parser.add_argument("--no-overflow", dest="overflow", action="store_false",
+                        help="check MathJax only, not the width of the pages")
     args = parser.parse_args(argv)
     root = Path(args.root)
     found = pages(root)
@@ -87,9 +131,9 @@ def main(argv=None) -> int:
             dom = typeset_dom(page, Path(profile))
             if "MathJax" in dom and "mjx-container" not in dom and "\\(" in dom:
                 failures[page] = ["MathJax did not typeset the page within the time budget"]
-            errors = errors_in(dom)
+            errors = errors_in(dom) + (overflowing(page, Path(profile)) if args.overflow else [])
             if errors:
-                failures[page] = errors
+                failures.setdefault(page, []).extend(errors)
             if args.screenshots:
                 Path(args.screenshots).mkdir(parents=True, exist_ok=True)
                 screenshot(page, Path(args.screenshots) / f"{page.stem}.png", Path(profile))
@@ -98,7 +142,7 @@ def main(argv=None) -> int:
         print(f"\n{page.relative_to(root)}:")
         for error in errors:
             print(f"    {error}")
-    print(f"\n{len(found)} pages, {len(failures)} with MathJax errors")
+    print(f"\n{len(found)} pages, {len(failures)} with MathJax errors or content wider than {WIDTH} px")
     return 1 if failures else 0
 
 
