@@ -96,11 +96,11 @@ def test_the_basis_grows_only_by_independent_directions():
     model = cantilever(8)  # 48 DOFs: the 40 natural modes and 8 more span everything
     problem = direct_problem(model, damping=0.005, solver="sparse")[0]
     mats, norms = problem.pencil.coefficients(0.7)
-    projection = projected.Projection(mats, norms, problem._basis, (mats[0] @ problem._basis,) + problem._basis_products)
+    projection = projected.Projection(mats, norms, problem.projected.basis, (mats[0] @ problem.projected.basis,) + problem.projected.basis_products)
     rng = np.random.default_rng(1)
-    assert projection.expand(problem._basis[:, :5]) == 0  # already in the basis
+    assert projection.expand(problem.projected.basis[:, :5]) == 0  # already in the basis
     added = projection.expand(rng.standard_normal((problem.n, 20)))
-    assert added == problem.n - problem._basis.shape[1] == projection.size - 40
+    assert added == problem.n - problem.projected.basis.shape[1] == projection.size - 40
     np.testing.assert_allclose(projection.V.conj().T @ projection.V, np.eye(problem.n), atol=1e-12)
     assert projection.expand(rng.standard_normal((problem.n, 3))) == 0
     # the kept products are the matrices times the basis

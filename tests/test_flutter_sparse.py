@@ -10,7 +10,8 @@ import pytest
 
 from flutterlab.flutter.direct import direct_problem
 from flutterlab.flutter.eigen import companion_roots, left_eigenvector, newton_eigenpair
-from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error, shift_invert
+from flutterlab.flutter.arnoldi import shift_invert
+from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error
 
 from test_flutter_direct import cantilever
 

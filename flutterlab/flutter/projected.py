@@ -1,9 +1,9 @@
-r"""The sparse solver's fast path: Eq. (14) projected on the natural modes, expanded by
+r"""The projected strategy of the direct solver, the sparse solver's fast path: Eq. (14) projected on the natural modes, expanded by
 residual inverse iteration (nonlinear Rayleigh-Ritz).
 
 At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted, and the
 natural modes already span them to a good approximation: the reduced problem on the followed
-modes predicts them (:class:`.direct.ModalPredictor`).  So the roots are sought in a basis
+modes predicts them (:class:`.predictor.ModalPredictor`).  So the roots are sought in a basis
 ``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
 the EXTRA_MODES beyond -- with the roots converged at the last K solved (a warm start that
 saves about a third of the factorizations; a root then depends on what was solved before only
@@ -34,7 +34,7 @@ solver's low roots to about ``eps kappa``, 1e-9 to 1e-8 relative on the finer te
 where Newton's method from the dense and the projected roots stops that far apart.
 
 A Galerkin pair has ``x^H T(lambda) x = 0`` (to the round-off of the p x p solve), so the
-error estimate of :mod:`.sparse` (the first-order correction ``x^H r / x^H T' x``) reads about
+error estimate of :func:`.sparse.error_estimate` (the first-order correction ``x^H r / x^H T' x``) reads about
 zero on it.  The estimate is taken instead on the vector after one more residual inverse
 iteration, ``x' = x - T(s)^{-1} r`` (the correction the residual still calls for), and never
 below how far the root moved in the last expansion.
@@ -43,15 +43,18 @@ Nothing guarantees that the basis catches a root the modes do not resemble; but 
 wanted are, by definition (:func:`.matching.select_continuing`), those that continue the
 natural modes, each is verified (backward error of Eq. 14), and a K where the iteration does
 not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Arnoldi
-(:func:`.sparse.shift_invert`), the complete search near each group.
+(:mod:`.arnoldi`), the complete search near each group.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ModelError
 from .eigen import companion_roots
-from .sparse import RESIDUAL_TOLERANCE, backward_error, factorize
+from .matching import select_continuing
+from .roots import band_shift, branch_groups, checked_roots
+from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
 #: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
@@ -169,12 +172,6 @@ class Projection:
         """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
         mtv, cv, kv = self.products
         return self.V @ y, (mtv @ y) * lam**2 + (cv @ y) * lam + kv @ y
-
-
-def band_shift(lam) -> complex:
-    """The shift for a group of roots: their mean damping, the middle of their frequency band."""
-    lam = np.asarray(lam)
-    return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
 
 
 class ShiftedSolves:
@@ -300,3 +297,58 @@ def corrected_vectors(solves, groups, shifts, X, R):
         if solved is not None:
             out[:, members] -= solved
     return out
+
+
+def _is_symmetric(matrix) -> bool:
+    """A real sparse matrix equal to its transpose to round-off."""
+    difference = abs(matrix - matrix.T)
+    return difference.nnz == 0 or difference.max() <= 1e-13 * abs(matrix).max()
+
+
+class ProjectedStrategy:
+    """The followed roots at one K by nonlinear Rayleigh-Ritz from the natural modes.
+
+    ``pencil`` the problem's :class:`.sparse.SparsePencil`, ``damping`` and ``stiffness`` its
+    sparse ``C`` and ``K_s``; ``basis`` (n, p0) the natural modes, orthonormalized once here, with
+    their K-independent products and the ``followed`` shapes' coordinates in it.  ``counts`` (a
+    dict, the problem's) gets the expansions and sparse LUs of every K solved.
+    """
+
+    def __init__(self, pencil, damping, stiffness, basis, followed, counts, vector_dtype=complex):
+        self.pencil, self.counts, self.vector_dtype = pencil, counts, vector_dtype
+        self.basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
+        self.basis_products = (damping @ self.basis, stiffness @ self.basis)
+        self._followed_coordinates = self.basis.T @ followed
+        self._previous = None
+        self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, stiffness))
+
+    def solve(self, K, lam_p, y_p):
+        """``(lam, X, error)`` of the followed branches at K (``lam_p`` (n_b,) predicted, ``y_p``
+        their modal coordinates), or None when the iteration does not converge (then
+        shift-invert Arnoldi solves this K)."""
+        mt_values = self.pencil.mass_values(K)
+        mats, norms = self.pencil.coefficients(K, mt_values)
+        groups = branch_groups(lam_p)
+        solves = ShiftedSolves(self.pencil, mt_values)
+        projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
+                                self._hermitian)
+        if self._previous is not None:
+            projection.expand(self._previous)  # the roots of the last K solved: a warm start
+        coordinates = self._followed_coordinates @ y_p
+        coordinates /= np.linalg.norm(coordinates, axis=0)
+        try:
+            found = projected_roots(projection, solves, groups, coordinates, lam_p, select_continuing)
+        except ModelError:  # the reduced mass singular: let Arnoldi solve this K
+            found = None
+        if found is None:
+            return None
+        lam, X, R, shifts, iterations, moved = found
+        self.counts["expansions"] += iterations
+        self.counts["factorizations"] += solves.factorizations
+        error = np.maximum(error_estimate(mats, lam, corrected_vectors(solves, groups, shifts, X, R)), moved)
+        try:
+            lam, X, error = checked_roots(mats, norms, lam, X, K, error)
+        except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
+            return None
+        self._previous = X
+        return lam, X.astype(self.vector_dtype), error

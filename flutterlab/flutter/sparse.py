@@ -1,43 +1,17 @@
-r"""The sparse eigen-solver of Eq. (14): shift-invert Arnoldi on the linearized quadratic problem.
+r"""What the direct solver's strategies share: Eq. (14) on one sparse pattern, its factorization,
+and the checks of a root.
 
-The sparse direct solver first tries the projected solve of :mod:`.projected` (nonlinear
-Rayleigh-Ritz from the natural modes, several times cheaper: no Arnoldi restarts, no
-orthogonalization against 2n-vectors); the search of this module is its fallback at any K
-where that does not converge, and the complete search near each group of branches.
-
-Choice.  At each reduced frequency only the ``n_b`` roots that continue the followed natural
-modes are wanted, out of ``2n``.  Of the two anchors of the issue -- a polynomial Krylov
-method (SLEPc's TOAR) or ARPACK's shift-invert mode on a linearization -- scipy offers the
-second, and one shift suffices because the wanted roots form one cluster near the imaginary
-axis whose neighbours are known in advance: the followed branches' eigenvalues are predicted
-by the reduced (modal) problem on the followed modes (:class:`flutterlab.flutter.direct.
-ModalPredictor`), the other roots near them are the next natural modes and the mirror roots
-``-i omega`` of the lowest ones, all counted from the natural frequencies.  Per-branch
-continuation (Newton from each branch's predicted eigenvalue) was the alternative: it needs
-``n_b`` factorizations (times Newton steps) per K instead of one, and can jump between two
-close branches; it is used only to refine one critical eigenpair (:mod:`.onset`).
-
-The first companion linearization of ``T(lambda) = lambda^2 Mt + lambda C + K_s``
-(``Mt = M + A_ae(K)``), ``A z = lambda B z`` with
-
-.. math::  A = \begin{bmatrix} 0 & I \\ -K_s & -C \end{bmatrix},\quad
-           B = \begin{bmatrix} I & 0 \\ 0 & \tilde M \end{bmatrix},\quad
-           z = \begin{bmatrix} x \\ \lambda x \end{bmatrix},
-
-is never formed.  The shift-invert operator ``(A - s B)^{-1} B`` (eigenvalues ``1 / (lambda - s)``)
-applied to ``[x; y]`` is
-
-.. math::  u = -T(s)^{-1}\left(\tilde M y + (C + s \tilde M) x\right),\qquad v = x + s u ,
-
-one solve with the sparse LU of the n x n matrix ``T(s)`` (SuperLU), factored once per K.
-Everything is sparse: ``Mt``, ``C``, ``K_s`` and ``T`` share one pattern, assembled per K as a
-weighted sum of stored value arrays (the 18 aerodynamic bases as one sparse (18, P) matrix),
-and ARPACK holds ``ncv`` vectors of length ``2n``.  Cost per K: one factorization of a banded
-matrix plus a few hundred triangular solves, close to linear in n.
+``T(lambda) = lambda^2 Mt + lambda C + K_s`` (``Mt = M + A_ae(K)``): :class:`SparsePencil` holds
+``Mt``, ``C``, ``K_s`` and ``T`` on one pattern, assembled per K as a weighted sum of stored value
+arrays (the 18 aerodynamic bases as one sparse (18, P) matrix); :func:`factorize` is its sparse LU
+(SuperLU), None at an exact eigenvalue.  The strategies that use them: shift-invert Arnoldi
+(:mod:`.arnoldi`), the projected solve (:mod:`.projected`), the dense companion roots (:mod:`.dense`,
+which verifies its roots with the sparse matrices).
 
 Every root is checked: relative residual ``||T(lambda) x|| / ((|lambda|^2 ||Mt|| + |lambda| ||C||
-+ ||K_s||) ||x||)`` (Frobenius norms) below :data:`RESIDUAL_TOLERANCE`, else refined by Newton
-(:func:`.eigen.newton_eigenpair`), else the solve fails with a :class:`SolverError`.
++ ||K_s||) ||x||)`` (Frobenius norms, :func:`backward_error`) below :data:`RESIDUAL_TOLERANCE`, else
+refined by Newton (:func:`.eigen.newton_eigenpair`), else the solve fails with a :class:`SolverError`
+(:func:`.roots.checked_roots`); :func:`error_estimate` bounds each eigenvalue's error.
 """
 
 from __future__ import annotations
@@ -50,10 +24,6 @@ from ..errors import ModelError
 
 #: A returned root must satisfy Eq. (14) to this relative residual (backward error).
 RESIDUAL_TOLERANCE = 1e-10
-#: ARPACK's convergence tolerance on the Ritz values of the shift-inverted operator.
-ARPACK_TOLERANCE = 1e-10
-#: Arnoldi basis size per root asked (ARPACK recommends at least 2).
-NCV_FACTOR = 2.0
 
 
 class SolverError(ModelError):
@@ -159,33 +129,3 @@ def factorize(matrix):
         return spla.splu(matrix.tocsc())
     except RuntimeError:  # exactly singular: the shift is an eigenvalue
         return None
-
-
-def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None):
-    """The k roots of Eq. (14) at K nearest ``shift``: ``(lam (k,), X (n, k) unit columns, mats, norms)``."""
-    n = pencil.n
-    mt_values = pencil.mass_values(K)
-    mats, norms = pencil.coefficients(K)
-    lu = factorize(pencil.T(shift, mt_values))
-    if lu is None:
-        lu = factorize(pencil.T(shift * (1 + 1e-7), mt_values))
-    if lu is None:
-        raise SolverError(f"sparse solve at K = {K:.6g}: T(s) singular at the shift s = {shift:.6g}")
-    mt, c, _ = mats
-    shifted = (c + shift * mt).tocsr()
-    mt_r = mt.tocsr()
-
-    def apply(z):
-        z = np.asarray(z).reshape(-1)
-        x, y = z[:n], z[n:]
-        u = -lu.solve(mt_r @ y + shifted @ x)
-        return np.concatenate([u, x + shift * u])
-
-    op = spla.LinearOperator((2 * n, 2 * n), matvec=apply, dtype=complex)
-    k = int(min(k, 2 * n - 2))
-    ncv = int(min(2 * n, max(int(NCV_FACTOR * k) + 1, k + 20)))
-    nu, Z = spla.eigs(op, k=k, which="LM", v0=v0, ncv=ncv, tol=ARPACK_TOLERANCE, maxiter=50 * k)
-    lam = shift + 1.0 / nu
-    X = Z[:n]
-    X = X / np.linalg.norm(X, axis=0)
-    return lam, X, mats, norms

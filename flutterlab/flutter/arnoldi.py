@@ -1,0 +1,173 @@
+r"""The Arnoldi strategy of the direct solver: shift-invert Arnoldi on the linearized quadratic problem.
+
+The sparse direct solver first tries the projected solve of :mod:`.projected` (nonlinear
+Rayleigh-Ritz from the natural modes, several times cheaper: no Arnoldi restarts, no
+orthogonalization against 2n-vectors); the search of this module is its fallback at any K
+where that does not converge, and the complete search near each group of branches.
+
+Choice.  At each reduced frequency only the ``n_b`` roots that continue the followed natural
+modes are wanted, out of ``2n``.  Of the two anchors of the issue -- a polynomial Krylov
+method (SLEPc's TOAR) or ARPACK's shift-invert mode on a linearization -- scipy offers the
+second, and one shift suffices because the wanted roots form one cluster near the imaginary
+axis whose neighbours are known in advance: the followed branches' eigenvalues are predicted
+by the reduced (modal) problem on the followed modes (:class:`flutterlab.flutter.predictor.
+ModalPredictor`), the other roots near them are the next natural modes and the mirror roots
+``-i omega`` of the lowest ones, all counted from the natural frequencies.  Per-branch
+continuation (Newton from each branch's predicted eigenvalue) was the alternative: it needs
+``n_b`` factorizations (times Newton steps) per K instead of one, and can jump between two
+close branches; it is used only to refine one critical eigenpair (:mod:`.onset`).
+
+The first companion linearization of ``T(lambda) = lambda^2 Mt + lambda C + K_s``
+(``Mt = M + A_ae(K)``), ``A z = lambda B z`` with
+
+.. math::  A = \begin{bmatrix} 0 & I \\ -K_s & -C \end{bmatrix},\quad
+           B = \begin{bmatrix} I & 0 \\ 0 & \tilde M \end{bmatrix},\quad
+           z = \begin{bmatrix} x \\ \lambda x \end{bmatrix},
+
+is never formed.  The shift-invert operator ``(A - s B)^{-1} B`` (eigenvalues ``1 / (lambda - s)``)
+applied to ``[x; y]`` is
+
+.. math::  u = -T(s)^{-1}\left(\tilde M y + (C + s \tilde M) x\right),\qquad v = x + s u ,
+
+one solve with the sparse LU of the n x n matrix ``T(s)`` (SuperLU), factored once per K.
+Everything is sparse: ``Mt``, ``C``, ``K_s`` and ``T`` share one pattern, assembled per K as a
+weighted sum of stored value arrays (the 18 aerodynamic bases as one sparse (18, P) matrix),
+and ARPACK holds ``ncv`` vectors of length ``2n``.  Cost per K: one factorization of a banded
+matrix plus a few hundred triangular solves, close to linear in n.
+
+The sparse pencil (``Mt``, ``C``, ``K_s`` and ``T`` on one pattern) and its factorization are
+:mod:`.sparse`'s, shared with the projected strategy.  Every root is checked
+(:func:`.roots.checked_roots`): relative residual (:func:`.sparse.backward_error`) below
+:data:`.sparse.RESIDUAL_TOLERANCE`, else refined by Newton (:func:`.eigen.newton_eigenpair`), else the
+solve fails with a :class:`.sparse.SolverError`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .matching import select_continuing
+from .roots import band_shift, branch_groups, checked_roots
+from .sparse import SolverError, SparsePencil, factorize
+
+#: ARPACK's convergence tolerance on the Ritz values of the shift-inverted operator.
+ARPACK_TOLERANCE = 1e-10
+#: Arnoldi basis size per root asked (ARPACK recommends at least 2).
+NCV_FACTOR = 2.0
+#: The shift-invert disk is this many times the radius of the predicted band ...
+SHIFT_MARGIN = 1.25
+#: ... and asks for this many roots beyond those the natural frequencies place in it;
+#: ENLARGEMENTS times 1.5 times more when a chosen root lies on the disk's rim.
+EXTRA_ROOTS = 6
+ENLARGEMENTS = 3
+#: A shift's disk has at least this radius relative to |shift| (one branch alone).
+MIN_RADIUS = 0.05
+#: Two shifts' roots closer than this (relative) are one root.
+DUPLICATE = 1e-7
+
+
+class ArnoldiStrategy:
+    """The followed roots at one K by shift-invert Arnoldi, one shift per group of branches.
+
+    ``pencil`` the problem's :class:`.sparse.SparsePencil`; ``natural = (omega, index)`` the
+    frequencies (rad/s) of all computed natural modes and the indices of the followed ones (to
+    count the roots near the followed band), ``rayleigh = (a_0, a_1)`` the damping's coefficients.
+    """
+
+    def __init__(self, pencil, natural, rayleigh, vector_dtype=complex):
+        self.pencil, self.n, self.vector_dtype = pencil, pencil.n, vector_dtype
+        natural, followed_index = natural
+        natural = np.asarray(natural, dtype=float)
+        self._other_roots = damped_roots(np.delete(natural, followed_index), *rayleigh)
+        self._natural_top = float(natural.max())
+
+    def solve(self, K, lam_p, shapes_p):
+        """One shift per group of CLUSTER branches adjacent in frequency; the union of their roots
+        (duplicates merged) is matched to the predictions.  ``(lam, X, error)`` of the followed
+        branches at K (``lam_p`` (n_b,) predicted, ``shapes_p`` (n, n_b) their shapes)."""
+        groups = branch_groups(lam_p)
+        ks = [None] * len(groups)
+        found = [None] * len(groups)
+        for _ in range(ENLARGEMENTS + 1):
+            for g, members in enumerate(groups):
+                if found[g] is not None:
+                    continue
+                lam_g = lam_p[members]
+                shift = band_shift(lam_g)
+                radius = max(float(np.abs(lam_g - shift).max()), MIN_RADIUS * abs(shift))
+                ks[g] = ks[g] or self._roots_within(lam_p, shift, SHIFT_MARGIN * radius) + EXTRA_ROOTS
+                v0 = np.concatenate([shapes_p[:, members].sum(axis=1), shapes_p[:, members] @ lam_g])
+                found[g] = (shift,) + shift_invert(self.pencil, K, shift, ks[g], v0)
+            lam_c, X, owner = _merge([f[1] for f in found], [f[2] for f in found])
+            pick = select_continuing(lam_c, X, lam_p, shapes_p)
+            complete = True
+            for g, members in enumerate(groups):
+                shift, reach = found[g][0], np.abs(found[g][1] - found[g][0]).max()
+                # each branch's root must lie strictly inside the disk its group searched completely
+                if ks[g] < 2 * self.n - 2 and np.abs(lam_c[pick[members]] - shift).max() >= reach * (1 - 1e-9):
+                    ks[g], found[g], complete = int(np.ceil(1.5 * ks[g])) + EXTRA_ROOTS, None, False
+            if complete:
+                break
+        mats, norms = found[0][3], found[0][4]
+        lam, X, error = checked_roots(mats, norms, lam_c[pick], X[:, pick], K)
+        return lam, X.astype(self.vector_dtype), error
+
+    def _roots_within(self, lam_p, centre, radius) -> int:
+        """How many roots lie within radius of centre: the predicted branches and their mirror
+        roots (frequency -omega), and the roots of the natural modes not followed."""
+        near = lambda roots: int(np.count_nonzero(np.abs(roots - centre) < radius))  # noqa: E731
+        count = near(lam_p) + near(-lam_p.conj()) + near(self._other_roots)
+        if abs(1j * self._natural_top - centre) < radius:
+            count += EXTRA_ROOTS  # the disk reaches beyond the modes computed
+        return count
+
+
+def _merge(lams, vectors):
+    """The union of several shifts' roots, a root found twice kept once: ``(lam, X, owner)``."""
+    lam, X = np.concatenate(lams), np.concatenate(vectors, axis=1)
+    owner = np.concatenate([np.full(len(l), g) for g, l in enumerate(lams)])
+    keep = np.ones(len(lam), dtype=bool)
+    for i in range(len(lam)):
+        if not keep[i]:
+            continue
+        same = np.abs(lam[i + 1:] - lam[i]) <= DUPLICATE * max(abs(lam[i]), 1.0)
+        keep[i + 1:] &= ~same
+    return lam[keep], X[:, keep], owner[keep]
+
+
+def damped_roots(omega, a0, a1) -> np.ndarray:
+    """Both roots of ``lambda^2 + (a0 + a1 w^2) lambda + w^2`` for each natural frequency w."""
+    b = a0 + a1 * omega**2
+    disc = np.sqrt((b * b - 4 * omega**2).astype(complex))
+    return np.concatenate([(-b + disc) / 2, (-b - disc) / 2])
+
+
+def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None):
+    """The k roots of Eq. (14) at K nearest ``shift``: ``(lam (k,), X (n, k) unit columns, mats, norms)``."""
+    n = pencil.n
+    mt_values = pencil.mass_values(K)
+    mats, norms = pencil.coefficients(K)
+    lu = factorize(pencil.T(shift, mt_values))
+    if lu is None:
+        lu = factorize(pencil.T(shift * (1 + 1e-7), mt_values))
+    if lu is None:
+        raise SolverError(f"sparse solve at K = {K:.6g}: T(s) singular at the shift s = {shift:.6g}")
+    mt, c, _ = mats
+    shifted = (c + shift * mt).tocsr()
+    mt_r = mt.tocsr()
+
+    def apply(z):
+        z = np.asarray(z).reshape(-1)
+        x, y = z[:n], z[n:]
+        u = -lu.solve(mt_r @ y + shifted @ x)
+        return np.concatenate([u, x + shift * u])
+
+    op = spla.LinearOperator((2 * n, 2 * n), matvec=apply, dtype=complex)
+    k = int(min(k, 2 * n - 2))
+    ncv = int(min(2 * n, max(int(NCV_FACTOR * k) + 1, k + 20)))
+    nu, Z = spla.eigs(op, k=k, which="LM", v0=v0, ncv=ncv, tol=ARPACK_TOLERANCE, maxiter=50 * k)
+    lam = shift + 1.0 / nu
+    X = Z[:n]
+    X = X / np.linalg.norm(X, axis=0)
+    return lam, X, mats, norms

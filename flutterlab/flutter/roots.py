@@ -1,0 +1,68 @@
+"""What the direct solver's strategies share: groups of branches about one shift, and the
+verification of every root they return.
+
+The sparse strategies (:mod:`.projected`, :mod:`.arnoldi`) solve near groups of CLUSTER
+branches adjacent in frequency, each about its shift (:func:`band_shift`); every strategy's
+roots, dense ones too (:mod:`.dense`), pass :func:`checked_roots` before they reach the K loop:
+backward error below :data:`.sparse.RESIDUAL_TOLERANCE` and an error estimate that resolves the
+sign of the damping, else Newton's refinement (:func:`.eigen.newton_eigenpair`), else a
+:class:`.sparse.SolverError`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .analysis import ERROR_SAFETY
+from .eigen import newton_eigenpair
+from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate
+
+#: Branches per shift (adjacent in frequency): ARPACK's cost grows as the square of the roots asked.
+CLUSTER = 10
+#: Every root is polished by Newton until its error estimate is below ACCURACY |lambda| ...
+ACCURACY = 1e-8
+#: ... and, where its damping's sign is unresolved, below POLISHED |lambda| (round-off).
+POLISHED = 1e-13
+
+
+def branch_groups(lam_p, size=CLUSTER):
+    """The branches in groups of ``size`` adjacent in frequency (one shift each)."""
+    order = np.argsort(lam_p.imag)
+    return [order[i:i + size] for i in range(0, len(order), size)]
+
+
+def band_shift(lam) -> complex:
+    """The shift for a group of roots: their mean damping, the middle of their frequency band."""
+    lam = np.asarray(lam)
+    return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
+
+
+def checked_roots(mats, norms, lam, X, K, error=None):
+    """The roots with their error estimates, every one verified.
+
+    A pair whose backward error exceeds RESIDUAL_TOLERANCE is refined by Newton, else the solve
+    fails (SolverError).  The relative residual alone does not make an accurate eigenvalue: it is
+    relative to ||K_s||, which the axial and rotational stiffnesses make many orders larger than
+    what the low branches feel, and the eigenvalue error it allows grows with the model.  So a
+    root whose error estimate exceeds ACCURACY |lambda|, or whose damping's sign the solve does
+    not resolve (estimate above |sigma| / ERROR_SAFETY, but above round-off), is polished by
+    Newton too.  ``error``: the estimates when the caller has them (a projected solve, whose
+    Galerkin pairs make :func:`.sparse.error_estimate` read zero).  Returns ``(lam, X, error)``.
+    """
+    lam, X = np.array(lam), np.array(X)
+    eta = backward_error(mats, norms, lam, X)
+    error = error_estimate(mats, lam, X) if error is None else np.array(error, dtype=float)
+    unresolved = ((ERROR_SAFETY * error >= np.abs(lam.real)) & (error > POLISHED * np.abs(lam))) | \
+        (error > ACCURACY * np.abs(lam))
+    for b in np.flatnonzero(~(eta < RESIDUAL_TOLERANCE) | unresolved):
+        refined = newton_eigenpair(*mats, lam[b], X[:, b])
+        if refined is None:
+            if eta[b] < RESIDUAL_TOLERANCE:
+                continue  # an acceptable root that Newton could not improve: keep it, with its error
+            raise SolverError(
+                f"direct: the root {lam[b]:.6g} at K = {K:.6g} has relative residual {eta[b]:.2e} "
+                f"> {RESIDUAL_TOLERANCE:g} and Newton's refinement did not converge"
+            )
+        lam[b], X[:, b] = refined
+        error[b] = error_estimate(mats, lam[b:b + 1], X[:, b:b + 1])[0]
+    return lam, X, error
