@@ -40,12 +40,12 @@ import types
 
 import numpy as np
 import pandas as pd
-import scipy.linalg as la
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError
+from .flutter.eigen import LEFT_ITERATIONS  # noqa: F401 (re-export)
+from .flutter.eigen import left_null_vector as left_eigenvector  # the one implementation, under its old name
 
 __all__ = ["sensitivity", "plot_sensitivity", "left_eigenvector", "onset_gradients", "width_exponents",
            "PARAMETER_KINDS", "EIGHT_DERIVATIVES", "NEGLECTED_BY_EIGHT"]
@@ -55,8 +55,6 @@ PARAMETER_KINDS = ("scale", "point", "omega", "mass", "damping", "rho", "B")
 EIGHT_DERIVATIVES = ("H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4")
 #: The ten an 8-derivative analysis neglects.
 NEGLECTED_BY_EIGHT = tuple(n for n in DERIVATIVE_NAMES if n not in EIGHT_DERIVATIVES)
-#: Inverse-iteration steps for the left eigenvector (each one solve with the factorized T^H).
-LEFT_ITERATIONS = 3
 
 
 def width_exponents() -> np.ndarray:
@@ -78,35 +76,6 @@ def _matrix_T(problem, K, lam):
     if sp.issparse(mass):
         return (lam * lam) * mass + lam * sp.csc_matrix(problem.damping) + sp.csc_matrix(problem.stiffness)
     return (lam * lam) * mass + lam * np.asarray(problem.damping) + np.asarray(problem.stiffness)
-
-
-def left_eigenvector(T, start=None) -> np.ndarray:
-    """``y`` (unit 2-norm) with ``y^H T = 0`` for a (numerically) singular ``T``: inverse iteration
-    with one LU of ``T^H`` (scipy.sparse's ``splu`` for a sparse T, LAPACK's for a dense one).
-
-    A sparse solver that already factorizes ``T(lambda)`` can hand in its own transposed solve
-    instead; this function only needs ``T``.  ``start`` defaults to a fixed non-special vector.
-    """
-    n = T.shape[0]
-    b = np.exp(1j * np.arange(n)) if start is None else np.asarray(start, dtype=complex)
-    scale = max(abs(T).max(), np.finfo(float).tiny)
-    if sp.issparse(T):
-        TH = sp.csc_matrix(T.conj().T)
-        try:
-            solve = spla.splu(TH).solve
-        except RuntimeError:  # exactly singular: shift by a rounding-sized amount
-            solve = spla.splu(TH + 1e-14 * scale * sp.identity(n, format="csc")).solve
-    else:
-        TH = np.asarray(T).conj().T
-        lu = la.lu_factor(TH, check_finite=False)
-        if np.any(np.diag(lu[0]) == 0):  # exactly singular: shift by a rounding-sized amount
-            lu = la.lu_factor(TH + 1e-14 * scale * np.eye(n), check_finite=False)
-        solve = lambda rhs: la.lu_solve(lu, rhs, check_finite=False)  # noqa: E731
-    y = b / np.linalg.norm(b)
-    for _ in range(LEFT_ITERATIONS):
-        y = solve(y)
-        y /= np.linalg.norm(y)
-    return y
 
 
 def _critical_pair(result):

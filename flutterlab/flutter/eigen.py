@@ -268,26 +268,55 @@ def newton_eigenpair(mass, damping, stiffness, lam, vector):
     return lam, x / np.linalg.norm(x)
 
 
+#: Inverse-iteration steps for a left eigenvector (each one solve with the factorized T^H).
+LEFT_ITERATIONS = 3
+
+
+def left_null_vector(T, start=None) -> np.ndarray:
+    """``y`` (unit 2-norm) with ``y^H T = 0`` for a (numerically) singular ``T``: inverse iteration
+    with one LU of ``T^H`` (scipy.sparse's ``splu`` for a sparse T, LAPACK's for a dense one).
+
+    The one implementation of a left eigenvector (:func:`left_eigenvector` is it at a problem's
+    ``T(lambda)``; :func:`flutterlab.sensitivity.left_eigenvector` is this function).  ``start``
+    defaults to a fixed non-special vector.
+    """
+    n = T.shape[0]
+    b = np.exp(1j * np.arange(n)) if start is None else np.asarray(start, dtype=complex)
+    scale = max(abs(T).max(), np.finfo(float).tiny)
+    if sp.issparse(T):
+        TH = sp.csc_matrix(T.conj().T)
+        try:
+            solve = spla.splu(TH).solve
+        except RuntimeError:  # exactly singular: shift by a rounding-sized amount
+            solve = spla.splu(TH + 1e-14 * scale * sp.identity(n, format="csc")).solve
+    else:
+        TH = np.asarray(T).conj().T
+        lu = la.lu_factor(TH, check_finite=False)
+        if np.any(np.diag(lu[0]) == 0):  # exactly singular: shift by a rounding-sized amount
+            lu = la.lu_factor(TH + 1e-14 * scale * np.eye(n), check_finite=False)
+        solve = lambda rhs: la.lu_solve(lu, rhs, check_finite=False)  # noqa: E731
+    y = b / np.linalg.norm(b)
+    for _ in range(LEFT_ITERATIONS):
+        y = solve(y)
+        y /= np.linalg.norm(y)
+    return y
+
+
 def left_eigenvector(problem, K: float, lam: complex, x=None) -> np.ndarray:
     r"""The left eigenvector ``y`` of Eq. (14) at ``(K, lambda)``: ``y^H T(lambda) = 0``, unit 2-norm.
 
-    One factorization of ``T(lambda)`` (sparse LU for the direct problem) and one transposed
-    solve ``T(lambda)^H y = b`` (inverse iteration with the eigenvalue as shift, which converges
-    in one step for an accurate ``lambda``); ``b = conj(x)`` when the right eigenvector ``x`` is
-    given (exact for a complex-symmetric T), else ones.  ``problem`` is the one a solver built
+    :func:`left_null_vector` of ``T(lambda)`` (sparse for the direct problem): inverse iteration
+    with one factorization of ``T(lambda)^H``, from ``conj(x)`` when the right eigenvector ``x``
+    is given (exact for a complex-symmetric T).  ``problem`` is the one a solver built
     (:class:`.direct.DirectProblem` or :class:`.multimode.ModalProblem`), ``lam`` a refined
     eigenvalue (e.g. ``result.critical`` gives K and ``omega``; ``sigma`` is 0 at an onset).
     For the sensitivity of lambda to a parameter p:
     ``d lambda / dp = -(y^H (dT/dp) x) / (y^H T'(lambda) x)`` with ``T' = 2 lambda Mt + C``.
     """
     mass, damping, stiffness = problem_matrices(problem, K)
-    n = mass.shape[0]
-    b = np.ones(n, dtype=complex) if x is None else np.conj(np.asarray(x, dtype=complex))
-    for perturbation in (0.0, 1e-13, 1e-11):
-        shift = complex(lam) * (1 + perturbation)
-        solve = _solver(shift * shift * mass + shift * damping + stiffness)
-        if solve is not None:
-            y = solve(b, adjoint=True)
-            if np.all(np.isfinite(y)):
-                return y / np.linalg.norm(y)
-    raise SolverError(f"left eigenvector at K = {K:.6g}, lambda = {lam:.6g}: T(lambda) cannot be factored")
+    lam = complex(lam)
+    start = None if x is None else np.conj(np.asarray(x, dtype=complex))
+    y = left_null_vector(lam * lam * mass + lam * damping + stiffness, start)
+    if not np.all(np.isfinite(y)):
+        raise SolverError(f"left eigenvector at K = {K:.6g}, lambda = {lam:.6g}: T(lambda) cannot be factored")
+    return y
