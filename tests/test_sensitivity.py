@@ -19,7 +19,8 @@ from flutterlab.errors import AnalysisInputError
 from flutterlab.fem import Model, modal
 from flutterlab.flutter import direct, multimode
 from flutterlab.modes import Modes
-from flutterlab.sensitivity import (NEGLECTED_BY_EIGHT, _matrix_T, left_eigenvector, plot_sensitivity,
+from flutterlab.flutter.sensitivity import _matrix_T
+from flutterlab.sensitivity import (NEGLECTED_BY_EIGHT, left_eigenvector, plot_sensitivity,
                                     sensitivity, width_exponents)
 
 DATA = Path(__file__).resolve().parents[1] / "data"

@@ -17,6 +17,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .plots import plot_branches
+from .sensitivity import sensitivity as onset_sensitivity
+
 
 @dataclass(frozen=True)
 class CriticalState:
@@ -100,7 +103,7 @@ class FlutterResult:
     method: str = ""
     aero: str = "consistent"
     #: the assembled problem (``mass_stack``, ``damping``, ``stiffness``, ``terms``, ``rho``, ``B_ref``)
-    #: that :mod:`flutterlab.sensitivity` differentiates at the critical state
+    #: that :mod:`.sensitivity` (``flutterlab.sensitivity``) differentiates at the critical state
     problem: object = field(default=None, repr=False, compare=False)
     #: the air density and damping used and where they came from (``rho``, ``rho_source``,
     #: ``damping``, ``damping_source``; ``rho_file``/``damping_file`` when the caller overrode a file)
@@ -132,15 +135,11 @@ class FlutterResult:
         changes sign in the speeds drawn; ``branches`` an int for more lowest ones, a list of
         branch numbers, or ``"all"`` (:func:`flutterlab.flutter.plots.chosen_branches`).
         """
-        from .plots import plot_branches
-
         return plot_branches(self, ax=ax, branches=branches)
 
     def sensitivity(self, **options):
         """Exact first-order sensitivities of the critical onset: :func:`flutterlab.sensitivity.sensitivity`."""
-        from ..sensitivity import sensitivity
-
-        return sensitivity(self, **options)
+        return onset_sensitivity(self, **options)
 
     def __repr__(self):
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
