@@ -24,7 +24,8 @@ def problem():
 
 
 def test_shift_invert_finds_the_dense_roots_nearest_the_shift(problem):
-    lam, X, mats, norms = shift_invert(problem.pencil, K, 1.5j, 12)
+    roots = shift_invert(problem.pencil, K, 1.5j, 12)
+    lam, X, mats, norms = roots.lam, roots.X, roots.mats, roots.norms
     mass, damping, stiffness = (m.toarray() for m in mats)
     dense, _ = companion_roots(mass[None], damping, stiffness)
     nearest = dense[0][np.argsort(np.abs(dense[0] - 1.5j))[:12]]

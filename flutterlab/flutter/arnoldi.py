@@ -44,6 +44,8 @@ solve fails with a :class:`.sparse.SolverError`.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse.linalg as spla
 
@@ -65,6 +67,24 @@ ENLARGEMENTS = 3
 MIN_RADIUS = 0.05
 #: Two shifts' roots closer than this (relative) are one root.
 DUPLICATE = 1e-7
+
+
+@dataclass(frozen=True)
+class ShiftedRoots:
+    """The roots of Eq. (14) at one K nearest a shift, as :func:`shift_invert` found them."""
+
+    shift: complex
+    #: (k,) the roots, (n, k) their vectors (unit columns)
+    lam: np.ndarray
+    X: np.ndarray
+    #: ``(Mt, C, K_s)`` at K (sparse csc) and their Frobenius norms
+    mats: tuple
+    norms: tuple
+
+    @property
+    def reach(self) -> float:
+        """The radius of the disk about the shift that the roots fill."""
+        return float(np.abs(self.lam - self.shift).max())
 
 
 class ArnoldiStrategy:
@@ -98,19 +118,18 @@ class ArnoldiStrategy:
                 radius = max(float(np.abs(lam_g - shift).max()), MIN_RADIUS * abs(shift))
                 ks[g] = ks[g] or self._roots_within(lam_p, shift, SHIFT_MARGIN * radius) + EXTRA_ROOTS
                 v0 = np.concatenate([shapes_p[:, members].sum(axis=1), shapes_p[:, members] @ lam_g])
-                found[g] = (shift,) + shift_invert(self.pencil, K, shift, ks[g], v0)
-            lam_c, X, owner = _merge([f[1] for f in found], [f[2] for f in found])
+                found[g] = shift_invert(self.pencil, K, shift, ks[g], v0)
+            lam_c, X, owner = _merge([f.lam for f in found], [f.X for f in found])
             pick = select_continuing(lam_c, X, lam_p, shapes_p)
             complete = True
             for g, members in enumerate(groups):
-                shift, reach = found[g][0], np.abs(found[g][1] - found[g][0]).max()
+                shift, reach = found[g].shift, found[g].reach
                 # each branch's root must lie strictly inside the disk its group searched completely
                 if ks[g] < 2 * self.n - 2 and np.abs(lam_c[pick[members]] - shift).max() >= reach * (1 - 1e-9):
                     ks[g], found[g], complete = int(np.ceil(1.5 * ks[g])) + EXTRA_ROOTS, None, False
             if complete:
                 break
-        mats, norms = found[0][3], found[0][4]
-        lam, X, error = checked_roots(mats, norms, lam_c[pick], X[:, pick], K)
+        lam, X, error = checked_roots(found[0].mats, found[0].norms, lam_c[pick], X[:, pick], K)
         return lam, X.astype(self.vector_dtype), error
 
     def _roots_within(self, lam_p, centre, radius) -> int:
@@ -144,7 +163,7 @@ def damped_roots(omega, a0, a1) -> np.ndarray:
 
 
 def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None):
-    """The k roots of Eq. (14) at K nearest ``shift``: ``(lam (k,), X (n, k) unit columns, mats, norms)``."""
+    """The k roots of Eq. (14) at K nearest ``shift``: :class:`ShiftedRoots`."""
     n = pencil.n
     mt_values = pencil.mass_values(K)
     mats, norms = pencil.coefficients(K)
@@ -170,4 +189,4 @@ def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None
     lam = shift + 1.0 / nu
     X = Z[:n]
     X = X / np.linalg.norm(X, axis=0)
-    return lam, X, mats, norms
+    return ShiftedRoots(complex(shift), lam, X, mats, norms)

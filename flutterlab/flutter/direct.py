@@ -26,6 +26,8 @@ how it is solved.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
@@ -157,7 +159,7 @@ class DirectProblem:
                      np.stack([p[2] for p in parts]))
 
 
-def _rayleigh(model, damping, n_modes_for_damping, modes):
+def _rayleigh(damping, n_modes_for_damping, modes):
     if isinstance(damping, (tuple, list)) and len(damping) == 2 and all(np.ndim(p) == 1 for p in damping):
         return rayleigh_coefficients(damping)
     if np.ndim(damping) != 0:
@@ -208,8 +210,22 @@ def _participation(modes, asm, vector):
     })
 
 
-def _checked_inputs(model, rho, aero, damping, solver, n_branches):
-    """``(model, rho, aero, damping, assembly, aero terms)`` once every argument is checked."""
+@dataclass(frozen=True)
+class DirectInputs:
+    """The arguments of :func:`direct` once every one is checked, with the model's assembly."""
+
+    model: object
+    rho: float
+    aero: str
+    #: one ratio, or the pairs ((omega_1, xi_1), (omega_2, xi_2)) of a Rayleigh fit
+    damping: object
+    asm: object
+    #: the aerodynamic terms (one per deck), each with flutter derivatives
+    terms: list
+
+
+def _checked_inputs(model, rho, aero, damping, solver, n_branches) -> DirectInputs:
+    """The arguments once every one is checked (:class:`DirectInputs`)."""
     model = inputs.model_object(model, "direct")
     inputs.decks_have_derivatives(model)
     rho, aero = inputs.air_density(rho), inputs.aero_kind(aero)
@@ -219,7 +235,7 @@ def _checked_inputs(model, rho, aero, damping, solver, n_branches):
     if n_branches is not None and not (_validate.is_integer(n_branches) and n_branches >= 1):
         raise AnalysisInputError(f"direct: n_branches must be a positive integer or None, got {_validate.show(n_branches)}")
     asm = model.assemble()
-    return model, rho, aero, damping, asm, inputs.aero_terms_present(asm.aero_terms(aero), "the model")
+    return DirectInputs(model, rho, aero, damping, asm, inputs.aero_terms_present(asm.aero_terms(aero), "the model"))
 
 
 def direct_problem(model, rho=1.25, damping=0.0, aero="consistent", n_modes_for_damping=2,
@@ -227,14 +243,15 @@ def direct_problem(model, rho=1.25, damping=0.0, aero="consistent", n_modes_for_
     """``(DirectProblem, Modes)``: the eigenproblem :func:`direct` solves and the natural modes naming
     its branches (arguments as :func:`direct`).  For analyses at given K (sensitivity, left
     eigenvectors: ``problem.matrices(K)``, :func:`.eigen.left_eigenvector`)."""
-    model, rho, aero, damping, asm, terms = _checked_inputs(model, rho, aero, damping, solver, n_branches)
-    return _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, solver)
+    checked = _checked_inputs(model, rho, aero, damping, solver, n_branches)
+    return _problem(checked, n_modes_for_damping, n_branches, solver)
 
 
-def _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, solver):
+def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
     from ..fem.modal import natural_modes
     from ..modes import Modes
 
+    asm, rho = checked.asm, checked.rho
     B_ref = asm.B_ref
     massive = int(np.count_nonzero(asm.M.diagonal() > 0))
     if massive < asm.n:
@@ -250,13 +267,13 @@ def _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, s
     omega, shapes = natural_modes(asm, wanted)
     modes = Modes.from_assembly(asm, omega[:n_naming], shapes[:, :n_naming], B_ref=B_ref)
     plausibility.check_modes(modes, rho, "direct")
-    rayleigh = _rayleigh(model, damping, n_modes_for_damping, modes)
+    rayleigh = _rayleigh(checked.damping, n_modes_for_damping, modes)
     with np.errstate(divide="ignore"):
         xi = rayleigh[0] / (2 * omega) + rayleigh[1] * omega / 2
     followed = np.flatnonzero(xi < OVERDAMPED_RATIO)[:n_branches]
     if followed.size == 0:
         followed = np.array([0])
-    problem = DirectProblem(asm, terms, rho, rayleigh, B_ref, shapes[:, followed], (omega, followed), chosen,
+    problem = DirectProblem(asm, checked.terms, rho, rayleigh, B_ref, shapes[:, followed], (omega, followed), chosen,
                             natural_shapes=shapes)
     return problem, modes
 
@@ -284,14 +301,14 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     The branches are named after the natural mode that dominates them at the lowest wind
     speed; the participation table projects the critical eigenvector onto the natural modes.
     """
-    model, rho, aero, damping, asm, terms = _checked_inputs(model, rho, aero, damping, solver, n_branches)
-    B_ref = asm.B_ref
+    checked = _checked_inputs(model, rho, aero, damping, solver, n_branches)
+    terms, B_ref = checked.terms, checked.asm.B_ref
     if K is None:
         grid, refine_grid = coarse_grid(*default_range(inputs.deck_ranges(terms, B_ref))), True
     else:
         grid, refine_grid = inputs.reduced_frequencies(K), False
     inputs.within_measured_range(terms, grid, B_ref)
-    problem, modes = _problem(model, asm, terms, rho, damping, n_modes_for_damping, n_branches, solver)
+    problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
     out = run(problem, grid, refine_grid, _branch_names(modes, problem.asm))
     critical = out["critical"]
     if critical is not None:
@@ -303,5 +320,5 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     with np.errstate(divide="ignore"):
         ratios = a0 / (2 * modes.omega) + a1 * modes.omega / 2
     return FlutterResult(out["branches"], out["onsets"], critical, participation,
-                         out["K_searched"], out["message"], method="direct", aero=aero, problem=problem,
+                         out["K_searched"], out["message"], method="direct", aero=checked.aero, problem=problem,
                          searched=out["searched"], modal_damping=modal_damping_table(modes.labels, modes.omega, ratios))

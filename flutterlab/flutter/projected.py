@@ -48,6 +48,8 @@ not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Ar
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..errors import ModelError
@@ -203,6 +205,23 @@ class ShiftedSolves:
         return None if lu is None else lu.solve(np.asarray(B, dtype=complex))
 
 
+@dataclass(frozen=True)
+class ProjectedRoots:
+    """The followed roots at one K as :func:`projected_roots` found them."""
+
+    #: (n_b,) the roots, (n, n_b) their Ritz vectors and residuals ``T(lambda) x``
+    lam: np.ndarray
+    X: np.ndarray
+    R: np.ndarray
+    #: the shift of each group (:func:`.roots.band_shift`), whose factorizations are kept
+    shifts: list
+    #: expansions of the basis it took
+    expansions: int
+    #: (n_b,) how far each root moved in the last expansion (STAGNANT_ERROR times that where it
+    #: stagnated): a bound on its error
+    moved: np.ndarray
+
+
 def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
     """The followed roots at one K by nonlinear Rayleigh-Ritz, or None when it does not converge.
 
@@ -213,10 +232,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
     candidates to predictions (:func:`.matching.select_continuing`).  A root has converged when
     its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
-    PROJECTED_STEP in the last expansion, or stagnated there.  Returns ``(lam (n_b,), X (n, n_b),
-    R (n, n_b), shifts (one per group), expansions, moved (n_b,))``, ``moved`` how far each
-    root moved in the last expansion (STAGNANT_ERROR times that where it stagnated): a bound
-    on its error.
+    PROJECTED_STEP in the last expansion, or stagnated there.  Returns :class:`ProjectedRoots`.
     """
     previous = None
     n_b = len(lam_predicted)
@@ -246,7 +262,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
         if not pending.any():
-            return lam, X, R, shifts, iteration, moved
+            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
         if iteration == PROJECTED_ITERATIONS:
             return None
         blocks = []
@@ -271,7 +287,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # basis in double precision makes them, and the caller polishes those whose
             # backward error is still above RESIDUAL_TOLERANCE by Newton's method on the full
             # problem, which solves for the correction instead of subtracting it out
-            return lam, X, R, shifts, iteration, moved
+            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
         previous = lam
     return None
 
@@ -342,12 +358,12 @@ class ProjectedStrategy:
             found = None
         if found is None:
             return None
-        lam, X, R, shifts, iterations, moved = found
-        self.counts["expansions"] += iterations
+        self.counts["expansions"] += found.expansions
         self.counts["factorizations"] += solves.factorizations
-        error = np.maximum(error_estimate(mats, lam, corrected_vectors(solves, groups, shifts, X, R)), moved)
+        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R)
+        error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
-            lam, X, error = checked_roots(mats, norms, lam, X, K, error)
+            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)
         except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
             return None
         self._previous = X

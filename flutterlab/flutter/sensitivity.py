@@ -37,6 +37,8 @@ Parameters (rows of :func:`sensitivity`'s table):
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 import scipy.sparse as sp
@@ -108,12 +110,25 @@ def _basis_products(term, x, y) -> np.ndarray:
     return np.array([y.conj() @ (b @ x) for b in basis])
 
 
+@dataclass(frozen=True)
+class _Row:
+    """One parameter of the table: what it is, its value p and ``y^H (dT/dp) x``."""
+
+    kind: str
+    name: str
+    parameter: str
+    value: float
+    dT: complex
+    deck: int = -1
+    Ured: float = np.nan
+
+
 def _deck_label(d, n_decks):
     return "" if n_decks == 1 else f"deck {d}: "
 
 
 def _derivative_rows(problem, K, lam, a, kinds):
-    """Rows (kind, name, label, p, y^H dT/dp x) for the derivatives of every deck, and y^H dT/dK x."""
+    """Rows (:class:`_Row`) for the derivatives of every deck, and y^H dT/dK x."""
     rows, dT_dK = [], 0.0
     rho, n_decks = problem.rho, len(problem.terms)
     for d, (term, a_d) in enumerate(zip(problem.terms, a)):
@@ -125,14 +140,14 @@ def _derivative_rows(problem, K, lam, a, kinds):
         prefix = _deck_label(d, n_decks)
         for i, name in enumerate(DERIVATIVE_NAMES):
             if "scale" in kinds:
-                rows.append(("scale", name, f"{prefix}{name}", 1.0, lam * lam * rho * values[i] * a_d[i], d, np.nan))
+                rows.append(_Row("scale", name, f"{prefix}{name}", 1.0, lam * lam * rho * values[i] * a_d[i], d))
             if "point" in kinds and not term.derivatives.is_analytic:
                 K_pts, v_pts = term.derivatives.measured(name)
                 weights = term.derivatives.point_weights(name, np.array([K_d]))[0]
                 for j, (Kp, v, w) in enumerate(zip(K_pts, v_pts, weights)):
                     ured = 2 * np.pi / Kp
-                    rows.append(("point", name, f"{prefix}{name} at Ured {ured:.4g}", v,
-                                 lam * lam * rho * w * a_d[i], d, ured))
+                    rows.append(_Row("point", name, f"{prefix}{name} at Ured {ured:.4g}", v,
+                                     lam * lam * rho * w * a_d[i], d, ured))
     return rows, dT_dK
 
 
@@ -144,12 +159,11 @@ def _modal_rows(problem, lam, x, y, kinds):
     yx = y.conj() * x
     for r, (w, m, xi) in enumerate(zip(problem.omega, problem.generalized_mass, problem.xi)):
         if "omega" in kinds:  # K_rr = w^2 m, C_rr = 2 xi w m
-            rows.append(("omega", labels[r], f"omega {labels[r]}", w, yx[r] * (2 * w * m + lam * 2 * xi * m), -1, np.nan))
+            rows.append(_Row("omega", labels[r], f"omega {labels[r]}", w, yx[r] * (2 * w * m + lam * 2 * xi * m)))
         if "mass" in kinds:
-            rows.append(("mass", labels[r], f"mass {labels[r]}", m, yx[r] * (lam * lam + lam * 2 * xi * w + w * w),
-                         -1, np.nan))
+            rows.append(_Row("mass", labels[r], f"mass {labels[r]}", m, yx[r] * (lam * lam + lam * 2 * xi * w + w * w)))
         if "damping" in kinds:
-            rows.append(("damping", labels[r], f"damping {labels[r]}", xi, yx[r] * lam * 2 * w * m, -1, np.nan))
+            rows.append(_Row("damping", labels[r], f"damping {labels[r]}", xi, yx[r] * lam * 2 * w * m))
     return rows
 
 
@@ -191,20 +205,20 @@ def sensitivity(result, kinds=PARAMETER_KINDS) -> pd.DataFrame:
     plain = sum(np.sum(v * a_d) for v, a_d in zip(values, a))
     weighted = sum(np.sum(width_exponents() * v * a_d) for v, a_d in zip(values, a))
     if "rho" in kinds:
-        rows.append(("rho", "rho", "air density", problem.rho, lam * lam * plain, -1, np.nan))
+        rows.append(_Row("rho", "rho", "air density", problem.rho, lam * lam * plain))
     explicit = np.zeros(len(rows) + ("B" in kinds))
     if "B" in kinds:  # every width scaled with B_ref; U = B omega / K adds U / B
-        rows.append(("B", "B", "deck width B", problem.B_ref, lam * lam * problem.rho * weighted / problem.B_ref,
-                     -1, np.nan))
+        rows.append(_Row("B", "B", "deck width B", problem.B_ref, lam * lam * problem.rho * weighted / problem.B_ref))
         explicit[-1] = U / problem.B_ref
 
-    kind, name, label, value, dT, deck, ured = (list(c) for c in zip(*rows))
-    dlam_dp = -np.asarray(dT, dtype=complex) / denominator
+    column = lambda name: [getattr(row, name) for row in rows]  # noqa: E731
+    dlam_dp = -np.asarray(column("dT"), dtype=complex) / denominator
     dlam_dK = -dT_dK / denominator
     dK, domega, dU = onset_gradients(dlam_dp, dlam_dK, U, omega, K, explicit)
-    value = np.asarray(value, dtype=float)
+    value = np.asarray(column("value"), dtype=float)
     table = pd.DataFrame({
-        "kind": kind, "name": name, "parameter": label, "deck": deck, "Ured": ured, "value": value,
+        "kind": column("kind"), "name": column("name"), "parameter": column("parameter"), "deck": column("deck"),
+        "Ured": column("Ured"), "value": value,
         "dU_dp": dU, "domega_dp": domega, "dK_dp": dK, "elasticity": value / U * dU,
     })
     table.attrs.update(U=U, omega=omega, K=K, residual=residual, method=result.method,
