@@ -32,6 +32,7 @@ from .derivatives import table as _derivative_table
 from .fem import Model
 from .flutter.direct import direct
 from .flutter.multimode import multimode
+from .flutter.sensitivity import sensitivity
 from .conventions import DERIVATIVE_NAMES
 from .errors import AnalysisInputError, DerivativeDataError, FlutterlabError
 
@@ -361,8 +362,6 @@ def monte_carlo(analysis, derivatives, std, n, seed=0, client=None, progress=Tru
     samples do not depend on the client or the number of workers.  ``client`` as for
     :func:`map_analyses`.  The nominal analysis and its first-order std are computed here.
     """
-    from .sensitivity import sensitivity
-
     if not (isinstance(n, (int, np.integer)) and n >= 1):
         raise AnalysisInputError(f"monte_carlo: n must be a positive integer, got {n!r}")
     nominal = analysis(derivatives)
