@@ -33,6 +33,8 @@ LAYERS = [
 LAZY_ALLOWED = ("matplotlib", "tqdm", "distributed", "dask", "papermill", "nbconvert", "nbformat", "jupytext",
                 "IPython", "ipykernel")
 ARCHITECTURE = ROOT / "ARCHITECTURE.md"
+#: Where users read module names: each name there must exist (and not be a forwarded old one).
+DOCUMENTS = [ARCHITECTURE, ROOT / "README.md", *sorted((ROOT / "book").glob("*.md")), ROOT / "data" / "README.md"]
 
 
 def layer_of(module: str) -> int:
@@ -80,21 +82,23 @@ def test_the_tool_knows_nothing_of_the_paper(graph):
     assert {layer_of(a) for a in users} <= {paper, layer_of("flutterlab.__main__")}
 
 
-def _named_in_architecture():
-    text = ARCHITECTURE.read_text()
-    paths = set(re.findall(r"\bflutterlab/[\w/]*\w(?:\.py)?/?", text))
+def _named_in(documents):
+    text = "\n".join(path.read_text() for path in documents)
+    paths = set(re.findall(r"\bflutterlab/[\w/]*\w(?:\.\w+)?/?", text))
     dotted = set(re.findall(r"\bflutterlab(?:\.[A-Za-z_]\w*)+", text))
     return sorted(paths), sorted(dotted)
 
 
 def test_every_path_in_architecture_exists():
-    paths, _ = _named_in_architecture()
+    paths, _ = _named_in([ARCHITECTURE])
     assert paths, "ARCHITECTURE.md names no module"
     assert [p for p in paths if not (ROOT / p).exists()] == []
 
 
-def test_every_dotted_name_in_architecture_exists():
-    _, dotted = _named_in_architecture()
+@pytest.mark.parametrize("document", DOCUMENTS, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_every_module_name_in_the_documentation_exists(document):
+    paths, dotted = _named_in([document])
+    assert [p for p in paths if not (ROOT / p).exists()] == []
     missing = []
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # an old, forwarded name counts as stale
@@ -111,6 +115,8 @@ def test_every_dotted_name_in_architecture_exists():
                     obj = getattr(obj, attribute)
             except AttributeError:
                 missing.append(name)
+            except Warning as warning:
+                missing.append(f"{name} ({warning})")
     assert missing == []
 
 
