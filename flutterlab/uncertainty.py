@@ -126,6 +126,13 @@ def first_order_std(table, std) -> float:
     return float(np.sqrt(total))
 
 
+def std_contributions(table, std) -> pd.Series:
+    """First-order std of U_f (m/s) from each derivative's scatter alone (:func:`first_order_std` of
+    ``{name: std[name]}``), largest first; their root sum of squares is the total's."""
+    return pd.Series({name: first_order_std(table, {name: s}) for name, s in std.items()},
+                     dtype=float).sort_values(ascending=False)
+
+
 def perturbed(derivatives, std, rng):
     """One Monte Carlo table: every measured value plus ``std * N(0, 1)``, re-interpolated.
 
