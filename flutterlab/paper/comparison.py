@@ -117,6 +117,17 @@ class Table:
             return self.frame.to_string(index=False, na_rep="-")
 
 
+class Text:
+    """Lines of text for a notebook cell: shown as they are (the value of the cell, not a print), so
+    that a function can return them, or None when there is nothing to say on other inputs."""
+
+    def __init__(self, lines):
+        self.lines = [str(line) for line in lines]
+
+    def __repr__(self) -> str:
+        return "\n".join(self.lines)
+
+
 def table(frame: pd.DataFrame, digits=None, first=()) -> Table:
     """A :class:`Table` of ``frame``: ``first`` columns moved to the front, floats rounded to ``digits``
     (an int, or ``{column: int}``); the index is dropped (make it a column to keep it)."""
