@@ -14,6 +14,8 @@ reads them back.
 
 from __future__ import annotations
 
+from html import escape
+
 import numpy as np
 import pandas as pd
 from IPython.display import Markdown, display as show
@@ -106,15 +108,18 @@ class Table:
     compare the executed output.
     """
 
-    def __init__(self, frame: pd.DataFrame):
+    def __init__(self, frame: pd.DataFrame, caption: str = ""):
         self.frame = frame
+        self.caption = caption
 
     def _repr_html_(self) -> str:
-        return self.frame.to_html(index=False, na_rep="-", border=0, classes="flutterlab-table")
+        html = self.frame.to_html(index=False, na_rep="-", border=0, classes="flutterlab-table")
+        return (f"<p>{escape(self.caption)}</p>\n" + html) if self.caption else html
 
     def __repr__(self) -> str:
         with pd.option_context("display.max_colwidth", 200, "display.width", 250):
-            return self.frame.to_string(index=False, na_rep="-")
+            text = self.frame.to_string(index=False, na_rep="-")
+        return f"{self.caption}\n{text}" if self.caption else text
 
 
 class Text:
@@ -128,13 +133,29 @@ class Text:
         return "\n".join(self.lines)
 
 
-def table(frame: pd.DataFrame, digits=None, first=()) -> Table:
+class Group:
+    """Several tables and texts shown as one cell's output, in order; the parts that are None (nothing
+    to show on these inputs) are left out."""
+
+    def __init__(self, *parts):
+        self.parts = [part for part in parts if part is not None]
+
+    def _repr_html_(self) -> str:
+        return "\n".join(part._repr_html_() if hasattr(part, "_repr_html_") else f"<pre>{escape(repr(part))}</pre>"
+                         for part in self.parts)
+
+    def __repr__(self) -> str:
+        return "\n\n".join(repr(part) for part in self.parts)
+
+
+def table(frame: pd.DataFrame, digits=None, first=(), caption: str = "") -> Table:
     """A :class:`Table` of ``frame``: ``first`` columns moved to the front, floats rounded to ``digits``
-    (an int, or ``{column: int}``); the index is dropped (make it a column to keep it)."""
+    (an int, or ``{column: int}``); the index is dropped (make it a column to keep it); ``caption`` is
+    a line shown above it."""
     shown = frame[[c for c in first if c in frame.columns] + [c for c in frame.columns if c not in first]]
     if digits is not None:
         shown = shown.round(digits)
-    return Table(shown.reset_index(drop=True))
+    return Table(shown.reset_index(drop=True), caption)
 
 
 def comparison_table(frame: pd.DataFrame, digits: int = 3) -> Table:
