@@ -7,13 +7,15 @@
 * :mod:`.results` -- result tables with their provenance, the summary of what is reproduced;
 * :mod:`.studies` -- what reproducing the examples needs beyond the solvers (mode labels of
   Table 8, the mode combinations of Table 9, closed forms of Table 1's torsion rows, ...);
-* :mod:`.iabse` -- the benchmark's published in-wind values and flutter speeds.
+* :mod:`.iabse` -- the benchmark's published in-wind values and flutter speeds;
+* one module per example, what its notebook computes and compares: :mod:`.cantilever` (Tables 1-3),
+  :mod:`.three_span` (Tables 5-7), :mod:`.asymmetric` (Tables 8-9), :mod:`.sensitivity_study`.
 
 The notebooks use the names re-exported here: ``from flutterlab import paper``.
 """
 
 from . import iabse
-from .comparison import (COLUMNS, EXPLAIN_ABOVE_PERCENT, Table, compare, comparison_table, display,
+from .comparison import (COLUMNS, EXPLAIN_ABOVE_PERCENT, Group, Table, Text, compare, comparison_table, display,
                          paper_table, remark, table)
 from .results import (BENCHMARKS, NOT_REPRODUCIBLE, SOURCE_PATTERNS, expected_tables, provenance_path,
                       reproduce, save_result, sources_digest, summarize_results)
