@@ -26,10 +26,7 @@ how it is solved.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
-import pandas as pd
 
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
@@ -38,10 +35,10 @@ from .analysis import run
 from .arnoldi import ArnoldiStrategy
 from .dense import DenseStrategy
 from .eigen import OVERDAMPED_RATIO, Eigen
-from .grid import coarse_grid, default_range
+from .inputs import SOLVERS, DirectInputs  # noqa: F401 (SOLVERS: re-export)
 from .predictor import ModalPredictor
 from .projected import ProjectedStrategy
-from .result import FlutterResult, modal_damping_table
+from .result import FlutterResult, direct_branch_names, direct_participation, modal_damping_table, reported
 from .roots import ACCURACY  # noqa: F401 (re-export: direct.ACCURACY, read by the tests)
 from .sparse import SparsePencil
 
@@ -59,7 +56,6 @@ PROGRESS_DOF = 2_000
 SINGLE_PRECISION_DOF = 3_000
 #: Natural modes computed beyond the followed ones, to count the roots near the followed band.
 EXTRA_MODES = 10
-SOLVERS = ("auto", "dense", "sparse")
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -177,73 +173,12 @@ def _rayleigh(damping, n_modes_for_damping, modes):
     return rayleigh_coefficients([(omega[0], xi), (omega[n_modes_for_damping - 1], xi)])
 
 
-def _modal_coordinates(modes, asm, vectors):
-    """``y = Phi^T M Delta`` (mass-normalized Phi) for vectors (n, k)."""
-    return modes.shapes.T @ (asm.M @ vectors)
-
-
-def _branch_names(modes, asm):
-    def names_of(tracked):
-        y = _modal_coordinates(modes, asm, tracked.vectors[-1])
-        captured = np.sum(np.abs(y) ** 2, axis=0)
-        mnorm = np.real(np.einsum("ib,ib->b", tracked.vectors[-1].conj(), asm.M @ tracked.vectors[-1]))
-        dominant = np.argmax(np.abs(y), axis=0)
-        return [modes.labels[r] if captured[b] > 0.5 * mnorm[b] else f"beyond mode {len(modes.labels)}"
-                for b, r in enumerate(dominant)]
-
-    return names_of
-
-
-def _participation(modes, asm, vector):
-    y = _modal_coordinates(modes, asm, vector[:, None])[:, 0]
-    amplitude = np.abs(y)
-    reference = y[np.argmax(amplitude)]
-    mnorm = np.real(vector.conj() @ (asm.M @ vector))
-    return pd.DataFrame({
-        "mode": np.arange(1, len(y) + 1),  # numbered from 1, as everywhere a user reads them
-        "label": list(modes.labels),
-        "omega": modes.omega,
-        "amplitude": amplitude / amplitude.max(),
-        "mass_weighted": amplitude / amplitude.max(),
-        "phase_deg": np.degrees(np.angle(y / reference)),
-        "energy_share": amplitude**2 / mnorm,
-    })
-
-
-@dataclass(frozen=True)
-class DirectInputs:
-    """The arguments of :func:`direct` once every one is checked, with the model's assembly."""
-
-    model: object
-    rho: float
-    aero: str
-    #: one ratio, or the pairs ((omega_1, xi_1), (omega_2, xi_2)) of a Rayleigh fit
-    damping: object
-    asm: object
-    #: the aerodynamic terms (one per deck), each with flutter derivatives
-    terms: list
-
-
-def _checked_inputs(model, rho, aero, damping, solver, n_branches) -> DirectInputs:
-    """The arguments once every one is checked (:class:`DirectInputs`)."""
-    model = inputs.model_object(model, "direct")
-    inputs.decks_have_derivatives(model)
-    rho, aero = inputs.air_density(rho), inputs.aero_kind(aero)
-    damping = inputs.direct_damping(damping)
-    if solver not in SOLVERS:
-        raise AnalysisInputError(f"direct: solver must be one of {SOLVERS}, got {_validate.show(solver)}")
-    if n_branches is not None and not (_validate.is_integer(n_branches) and n_branches >= 1):
-        raise AnalysisInputError(f"direct: n_branches must be a positive integer or None, got {_validate.show(n_branches)}")
-    asm = model.assemble()
-    return DirectInputs(model, rho, aero, damping, asm, inputs.aero_terms_present(asm.aero_terms(aero), "the model"))
-
-
 def direct_problem(model, rho=1.25, damping=0.0, aero="consistent", n_modes_for_damping=2,
                    n_branches=NAMING_MODES, solver="auto"):
     """``(DirectProblem, Modes)``: the eigenproblem :func:`direct` solves and the natural modes naming
     its branches (arguments as :func:`direct`).  For analyses at given K (sensitivity, left
     eigenvectors: ``problem.matrices(K)``, :func:`.eigen.left_eigenvector`)."""
-    checked = _checked_inputs(model, rho, aero, damping, solver, n_branches)
+    checked = inputs.direct_inputs(model, rho, aero, damping, solver, n_branches)
     return _problem(checked, n_modes_for_damping, n_branches, solver)
 
 
@@ -301,24 +236,14 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     The branches are named after the natural mode that dominates them at the lowest wind
     speed; the participation table projects the critical eigenvector onto the natural modes.
     """
-    checked = _checked_inputs(model, rho, aero, damping, solver, n_branches)
-    terms, B_ref = checked.terms, checked.asm.B_ref
-    if K is None:
-        grid, refine_grid = coarse_grid(*default_range(inputs.deck_ranges(terms, B_ref))), True
-    else:
-        grid, refine_grid = inputs.reduced_frequencies(K), False
-    inputs.within_measured_range(terms, grid, B_ref)
+    checked = inputs.direct_inputs(model, rho, aero, damping, solver, n_branches)
+    grid, refine_grid = inputs.frequency_grid(K, checked.terms, checked.asm.B_ref)
     problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
-    out = run(problem, grid, refine_grid, _branch_names(modes, problem.asm))
+    out = run(problem, grid, refine_grid, direct_branch_names(modes, problem.asm))
     critical = out["critical"]
-    if critical is not None:
-        participation = _participation(modes, problem.asm, critical.vector)
-    else:
-        participation = pd.DataFrame(columns=["mode", "label", "omega", "amplitude", "mass_weighted",
-                                              "phase_deg", "energy_share"])
+    participation = direct_participation(modes, problem.asm, None if critical is None else critical.vector)
     a0, a1 = problem.rayleigh
     with np.errstate(divide="ignore"):
         ratios = a0 / (2 * modes.omega) + a1 * modes.omega / 2
-    return FlutterResult(out["branches"], out["onsets"], critical, participation,
-                         out["K_searched"], out["message"], method="direct", aero=checked.aero, problem=problem,
-                         searched=out["searched"], modal_damping=modal_damping_table(modes.labels, modes.omega, ratios))
+    return reported(out, participation, "direct", checked.aero, problem,
+                    modal_damping_table(modes.labels, modes.omega, ratios))

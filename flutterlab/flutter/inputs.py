@@ -1,13 +1,29 @@
-"""Checks of the arguments of the flutter solvers, with errors that say what is wrong."""
+"""A run's inputs, checked once and prepared: the arguments of the flutter solvers, with errors that
+say what is wrong.
+
+:func:`modal_run` turns the arguments of :func:`.multimode.multimode` into one :class:`ModalRun`
+(the selected modes, rho and damping with where they came from, the aerodynamic terms, the K
+grid), and :func:`direct_inputs` those of :func:`.direct.direct` into :class:`DirectInputs`; the
+solvers then solve (:func:`.analysis.run`) and report (:mod:`.result`).  The p-k solvers use the
+same checks (:func:`select_modes`, :func:`air_density`, ...).
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import _validate
-from ..errors import AnalysisInputError, ExtrapolationError, ModelError
+from ..errors import AnalysisInputError, ExtrapolationError, ModelError, ModeSelectionError
+from . import plausibility
+from .grid import coarse_grid, default_range
 
 AERO_KINDS = ("consistent", "lumped")
+#: The direct solver's ``solver`` choices.
+SOLVERS = ("auto", "dense", "sparse")
+#: What :func:`.multimode.multimode` uses when neither the caller nor the modes give a value.
+DEFAULT_RHO, DEFAULT_DAMPING = 1.25, 0.0
 
 
 def air_density(rho) -> float:
@@ -163,3 +179,141 @@ def within_measured_range(terms, K: np.ndarray, B_ref: float) -> None:
                 f"(in the analysis' K: [{lo:.6g}, {hi:.6g}]); narrow K or choose an extrapolation policy "
                 f"(FlutterDerivatives.from_csv(..., extrapolate='hold' or 'linear'); command line: --extrapolate hold)"
             )
+
+
+def frequency_grid(K, terms, B_ref: float) -> tuple[np.ndarray, bool]:
+    """``(grid, refine)``: the caller's K (checked, not refined), or the derivatives' measured range
+    swept coarsely and refined near zero damping (:mod:`.grid`); refused under extrapolate="raise"
+    when it leaves a deck's measured range."""
+    if K is None:
+        grid, refine = coarse_grid(*default_range(deck_ranges(terms, B_ref))), True
+    else:
+        grid, refine = reduced_frequencies(K), False
+    within_measured_range(terms, grid, B_ref)
+    return grid, refine
+
+
+def select_modes(modes, use):
+    """``modes.select(use)``: the selection is checked there (:meth:`Modes.select`); None: all."""
+    if use is None:
+        return modes
+    selected = modes.select(use)
+    if len(selected.omega) == 0:
+        raise ModeSelectionError(f"the mode selection {_validate.show(use)} selects no mode")
+    return selected
+
+
+def analysis_context(modes, rho=None, damping=None) -> dict:
+    """The air density and damping ratio to use, and where each came from.
+
+    Precedence: the caller's value; else the one the modes' source gives
+    (``Modes.rho``, ``Modes.damping_ratio``: "rho" and "damping_ratio" of a modes or
+    section JSON file); else :data:`DEFAULT_RHO` / :data:`DEFAULT_DAMPING`.  A caller's
+    value that differs from the file's is used, and the record keeps the file's value
+    (``rho_file``, ``damping_file``) so that the result says so.
+    """
+    where = (getattr(modes, "metadata", None) or {}).get("file", "the modes")
+    context = {}
+    for name, given, from_modes, default in (("rho", rho, getattr(modes, "rho", None), DEFAULT_RHO),
+                                             ("damping", damping, getattr(modes, "damping_ratio", None),
+                                              DEFAULT_DAMPING)):
+        if given is not None:
+            value, source = given, "caller"
+            if from_modes is not None and not _same(given, from_modes):
+                context[f"{name}_file"] = from_modes
+                source = f"caller (overrides {from_modes!r} of {where})"
+        elif from_modes is not None:
+            value, source = from_modes, str(where)
+        else:
+            value, source = default, "default"
+        context[name], context[f"{name}_source"] = value, source
+    return context
+
+
+def _same(a, b) -> bool:
+    try:
+        return bool(np.array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
+    except (TypeError, ValueError):  # not numbers: the checks of this module say what is wrong
+        return False
+
+
+def _from_source(check, context, name, *args):
+    """``check(value, *args)``; a bad value that came from a file names the file."""
+    try:
+        return check(context[name], *args)
+    except AnalysisInputError as error:
+        source = context[f"{name}_source"]
+        if source in ("caller", "default") or source.startswith("caller"):
+            raise
+        raise AnalysisInputError(f"{source}: {error}") from None
+
+
+@dataclass(frozen=True)
+class ModalRun:
+    """A multi-mode run's inputs, checked and prepared (:func:`modal_run`)."""
+
+    #: the selected modes, and their numbers in the file (from 1; a selection keeps them)
+    modes: object
+    numbers: np.ndarray
+    rho: float
+    #: one damping ratio per selected mode
+    xi: np.ndarray
+    aero: str
+    #: the aerodynamic terms (one per deck), each with flutter derivatives, and the reference width
+    terms: list
+    B_ref: float
+    #: the K grid, and whether it is the default one (then refined near zero damping)
+    grid: np.ndarray
+    refine_grid: bool
+    #: the values used and where they came from (:func:`analysis_context`): ``result.inputs``
+    record: dict = field(default_factory=dict)
+
+    @property
+    def omega(self) -> np.ndarray:
+        return np.asarray(self.modes.omega, dtype=float)
+
+
+def modal_run(modes, use=None, rho=None, damping=None, K=None, aero="consistent") -> ModalRun:
+    """The arguments of :func:`.multimode.multimode`, every one checked once, as a :class:`ModalRun`."""
+    modes = modes_object(modes, "multimode")
+    context = analysis_context(modes, rho, damping)
+    rho = _from_source(air_density, context, "rho")
+    aero = aero_kind(aero)
+    every = list(modes.labels)
+    modes = select_modes(modes, use)
+    numbers = np.array([every.index(label) + 1 for label in modes.labels])
+    plausibility.check_modes(modes, rho, "multimode")
+    xi = _from_source(damping_ratios, context, "damping", len(modes.omega))
+    terms = aero_terms_present(modes.aero_terms(aero), "the modes' structure")
+    B_ref = float(modes.B_ref)
+    grid, refine_grid = frequency_grid(K, terms, B_ref)
+    return ModalRun(modes, numbers, rho, xi, aero, terms, B_ref, grid, refine_grid,
+                    {**context, "rho": rho, "damping": context["damping"]})
+
+
+@dataclass(frozen=True)
+class DirectInputs:
+    """The arguments of :func:`.direct.direct` once every one is checked, with the model's assembly."""
+
+    model: object
+    rho: float
+    aero: str
+    #: one ratio, or the pairs ((omega_1, xi_1), (omega_2, xi_2)) of a Rayleigh fit
+    damping: object
+    asm: object
+    #: the aerodynamic terms (one per deck), each with flutter derivatives
+    terms: list
+
+
+def direct_inputs(model, rho, aero, damping, solver, n_branches) -> DirectInputs:
+    """The arguments of :func:`.direct.direct` once every one is checked (:class:`DirectInputs`)."""
+    model = model_object(model, "direct")
+    decks_have_derivatives(model)
+    rho, aero = air_density(rho), aero_kind(aero)
+    damping = direct_damping(damping)
+    if solver not in SOLVERS:
+        raise AnalysisInputError(f"direct: solver must be one of {SOLVERS}, got {_validate.show(solver)}")
+    if n_branches is not None and not (_validate.is_integer(n_branches) and n_branches >= 1):
+        raise AnalysisInputError(f"direct: n_branches must be a positive integer or None, got {_validate.show(n_branches)}")
+    asm = model.assemble()
+    return DirectInputs(model, rho, aero, damping, asm, aero_terms_present(asm.aero_terms(aero), "the model"))

@@ -11,20 +11,21 @@ mass-normalized shapes), ``C = diag(2 xi_r omega_r M_r)``,
 computed once (``Modes.aero_terms``) and only re-weighted per K.  For
 ``M_r = 1`` this is the paper's Eq. (19); the eigenproblem (20)-(21) is solved in
 its companion form (:mod:`.eigen`).
+
+One way through: the arguments are checked and prepared once (:func:`.inputs.modal_run`, a
+:class:`.inputs.ModalRun`), the problem built from it (:meth:`ModalProblem.of`), solved
+(:func:`.analysis.run`) and reported (:mod:`.result`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..errors import AnalysisInputError, ModeSelectionError
-from .eigen import OVERDAMPED_RATIO
-from .. import _validate
 from . import inputs
 from .analysis import run
-from .grid import coarse_grid, default_range
-from . import plausibility
-from .result import FlutterResult, modal_damping_table
+from .eigen import OVERDAMPED_RATIO
+from .inputs import DEFAULT_DAMPING, DEFAULT_RHO, ModalRun, analysis_context  # noqa: F401 (re-exports)
+from .result import FlutterResult, modal_branch_names, modal_damping_table, modal_participation, reported
 
 
 class ModalProblem:
@@ -46,6 +47,14 @@ class ModalProblem:
         self._bases = np.concatenate([np.asarray(t.basis).reshape(18, m * m) for t in self.terms])
         self.chunk = 256
 
+    @classmethod
+    def of(cls, prepared: ModalRun) -> "ModalProblem":
+        """The problem of a prepared run, with its modes' labels."""
+        problem = cls(prepared.omega, prepared.modes.generalized_mass, prepared.xi, prepared.terms, prepared.B_ref,
+                      prepared.rho)
+        problem.labels = list(prepared.modes.labels)
+        return problem
+
     def weights(self, K):
         return np.concatenate([t.weights(K, self.B_ref) for t in self.terms], axis=-1)
 
@@ -54,95 +63,6 @@ class ModalProblem:
         m = self.mass.shape[0]
         aero = (self.rho * self.weights(K)) @ self._bases
         return self.mass + aero.reshape(len(K), m, m)
-
-
-def _select(modes, use):
-    """``modes.select(use)``: the selection is checked there (:meth:`Modes.select`)."""
-    if use is None:
-        return modes
-    selected = modes.select(use)
-    if len(selected.omega) == 0:
-        raise ModeSelectionError(f"the mode selection {_validate.show(use)} selects no mode")
-    return selected
-
-
-def _participation(modes, vector, numbers):
-    import pandas as pd
-
-    mass = np.asarray(modes.generalized_mass, dtype=float)
-    y = np.asarray(vector)
-    amplitude = np.abs(y)
-    weighted = np.sqrt(mass) * amplitude
-    reference = y[np.argmax(weighted)]
-    return pd.DataFrame({
-        "mode": numbers,  # the modes' numbers in the file, from 1 (a selection keeps them)
-        "label": list(modes.labels),
-        "omega": np.asarray(modes.omega, dtype=float),
-        "amplitude": amplitude / amplitude.max(),
-        "mass_weighted": weighted / weighted.max(),
-        "phase_deg": np.degrees(np.angle(y / reference)),
-    })
-
-
-def _branch_names(modes):
-    labels = list(modes.labels)
-    mass = np.sqrt(np.asarray(modes.generalized_mass, dtype=float))
-
-    def names_of(tracked):
-        # the structural mode that dominates each branch at the lowest wind speed
-        dominant = np.argmax(mass[:, None] * np.abs(tracked.vectors[-1]), axis=0)
-        return [labels[r] for r in dominant]
-
-    return names_of
-
-
-#: What :func:`multimode` uses when neither the caller nor the modes give a value.
-DEFAULT_RHO, DEFAULT_DAMPING = 1.25, 0.0
-
-
-def analysis_context(modes, rho=None, damping=None) -> dict:
-    """The air density and damping ratio to use, and where each came from.
-
-    Precedence: the caller's value; else the one the modes' source gives
-    (``Modes.rho``, ``Modes.damping_ratio``: "rho" and "damping_ratio" of a modes or
-    section JSON file); else :data:`DEFAULT_RHO` / :data:`DEFAULT_DAMPING`.  A caller's
-    value that differs from the file's is used, and the record keeps the file's value
-    (``rho_file``, ``damping_file``) so that the result says so.
-    """
-    where = (getattr(modes, "metadata", None) or {}).get("file", "the modes")
-    context = {}
-    for name, given, from_modes, default in (("rho", rho, getattr(modes, "rho", None), DEFAULT_RHO),
-                                             ("damping", damping, getattr(modes, "damping_ratio", None),
-                                              DEFAULT_DAMPING)):
-        if given is not None:
-            value, source = given, "caller"
-            if from_modes is not None and not _same(given, from_modes):
-                context[f"{name}_file"] = from_modes
-                source = f"caller (overrides {from_modes!r} of {where})"
-        elif from_modes is not None:
-            value, source = from_modes, str(where)
-        else:
-            value, source = default, "default"
-        context[name], context[f"{name}_source"] = value, source
-    return context
-
-
-def _same(a, b) -> bool:
-    try:
-        return bool(np.array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
-    except (TypeError, ValueError):  # not numbers: the checks of `inputs` say what is wrong
-        return False
-
-
-def _checked(check, context, name, *args):
-    """``check(value, *args)``; a bad value that came from a file names the file."""
-    try:
-        return check(context[name], *args)
-    except AnalysisInputError as error:
-        source = context[f"{name}_source"]
-        if source in ("caller", "default") or source.startswith("caller"):
-            raise
-        raise AnalysisInputError(f"{source}: {error}") from None
 
 
 def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent") -> FlutterResult:
@@ -154,39 +74,16 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     ``modes.damping_ratio``, read from "rho" and "damping_ratio" of a modes or section
     file), else 1.25 kg/m^3 and 0.  A value given here always wins; ``result.inputs``
     records the values used, their source, and the file's value where the caller's
-    differs (:func:`analysis_context`).
+    differs (:func:`.inputs.analysis_context`).
     ``K`` the reduced-frequency grid (of ``modes.B_ref``), by default the derivatives'
     measured range, swept coarsely and refined near zero damping (:mod:`.grid`).
     """
-    modes = inputs.modes_object(modes, "multimode")
-    context = analysis_context(modes, rho, damping)
-    rho = _checked(inputs.air_density, context, "rho")
-    aero = inputs.aero_kind(aero)
-    every = list(modes.labels)
-    modes = _select(modes, use)
-    numbers = np.array([every.index(label) + 1 for label in modes.labels])
-    plausibility.check_modes(modes, rho, "multimode")
-    omega = np.asarray(modes.omega, dtype=float)
-    xi = _checked(inputs.damping_ratios, context, "damping", len(omega))
-    terms = inputs.aero_terms_present(modes.aero_terms(aero), "the modes' structure")
-    B_ref = float(modes.B_ref)
-    if K is None:
-        grid, refine_grid = coarse_grid(*default_range(inputs.deck_ranges(terms, B_ref))), True
-    else:
-        grid, refine_grid = inputs.reduced_frequencies(K), False
-    inputs.within_measured_range(terms, grid, B_ref)
-    problem = ModalProblem(omega, modes.generalized_mass, xi, terms, B_ref, rho)
-    problem.labels = list(modes.labels)
-    out = run(problem, grid, refine_grid, _branch_names(modes))
+    prepared = inputs.modal_run(modes, use, rho, damping, K, aero)
+    problem = ModalProblem.of(prepared)
+    out = run(problem, prepared.grid, prepared.refine_grid, modal_branch_names(prepared.modes))
     critical = out["critical"]
-    participation = _participation(modes, critical.vector, numbers) if critical is not None else _participation_empty()
-    return FlutterResult(out["branches"], out["onsets"], critical, participation,
-                         out["K_searched"], out["message"], method="multimode", aero=aero, problem=problem,
-                         inputs={**context, "rho": rho, "damping": context["damping"]}, searched=out["searched"],
-                         modal_damping=modal_damping_table(modes.labels, omega, xi, numbers))
-
-
-def _participation_empty():
-    import pandas as pd
-
-    return pd.DataFrame(columns=["mode", "label", "omega", "amplitude", "mass_weighted", "phase_deg"])
+    participation = modal_participation(prepared.modes, None if critical is None else critical.vector,
+                                        prepared.numbers)
+    return reported(out, participation, "multimode", prepared.aero, problem,
+                    modal_damping_table(prepared.modes.labels, prepared.omega, prepared.xi, prepared.numbers),
+                    inputs=prepared.record)

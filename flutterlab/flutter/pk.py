@@ -55,7 +55,8 @@ from ..errors import AnalysisInputError
 from . import inputs
 from .analysis import ZERO_DAMPING_RATIO
 from .eigen import OSCILLATORY, OVERDAMPED_RATIO
-from .multimode import ModalProblem, _select
+from .inputs import select_modes
+from .multimode import ModalProblem
 from .onset import sign_changes
 from .result import CriticalState
 from .tracking import continue_branch, mac_matrix
@@ -465,7 +466,7 @@ def in_wind(modes, U, use=None, rho=1.25, damping=0.0, aero="consistent", follow
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
     speeds = _as_speeds(U)
-    modes = _select(modes, use)
+    modes = select_modes(modes, use)
     omega = np.asarray(modes.omega, dtype=float)
     xi = inputs.damping_ratios(damping, len(omega))
     terms = inputs.aero_terms_present(modes.aero_terms(aero), "the modes' structure")

@@ -145,6 +145,87 @@ class FlutterResult:
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
 
 
+def reported(out: dict, participation, method: str, aero: str, problem, modal_damping, inputs=None) -> FlutterResult:
+    """The :class:`FlutterResult` of a solved run (``out``: what :func:`.analysis.run` returns)."""
+    return FlutterResult(out["branches"], out["onsets"], out["critical"], participation,
+                         out["K_searched"], out["message"], method=method, aero=aero, problem=problem,
+                         inputs=inputs or {}, searched=out["searched"], modal_damping=modal_damping)
+
+
+MODAL_PARTICIPATION_COLUMNS = ["mode", "label", "omega", "amplitude", "mass_weighted", "phase_deg"]
+DIRECT_PARTICIPATION_COLUMNS = MODAL_PARTICIPATION_COLUMNS + ["energy_share"]
+
+
+def modal_participation(modes, vector, numbers) -> pd.DataFrame:
+    """The modes' share of a multi-mode eigenvector (modal coordinates): one row per mode."""
+    if vector is None:
+        return pd.DataFrame(columns=MODAL_PARTICIPATION_COLUMNS)
+    mass = np.asarray(modes.generalized_mass, dtype=float)
+    y = np.asarray(vector)
+    amplitude = np.abs(y)
+    weighted = np.sqrt(mass) * amplitude
+    reference = y[np.argmax(weighted)]
+    return pd.DataFrame({
+        "mode": numbers,  # the modes' numbers in the file, from 1 (a selection keeps them)
+        "label": list(modes.labels),
+        "omega": np.asarray(modes.omega, dtype=float),
+        "amplitude": amplitude / amplitude.max(),
+        "mass_weighted": weighted / weighted.max(),
+        "phase_deg": np.degrees(np.angle(y / reference)),
+    })
+
+
+def modal_branch_names(modes):
+    """``names_of(tracked)``: each multi-mode branch named after the structural mode that dominates
+    it at the lowest wind speed."""
+    labels = list(modes.labels)
+    mass = np.sqrt(np.asarray(modes.generalized_mass, dtype=float))
+
+    def names_of(tracked):
+        dominant = np.argmax(mass[:, None] * np.abs(tracked.vectors[-1]), axis=0)
+        return [labels[r] for r in dominant]
+
+    return names_of
+
+
+def _modal_coordinates(modes, asm, vectors):
+    """``y = Phi^T M Delta`` (mass-normalized Phi) for vectors (n, k)."""
+    return modes.shapes.T @ (asm.M @ vectors)
+
+
+def direct_branch_names(modes, asm):
+    """``names_of(tracked)``: each direct branch named after the natural mode that dominates it at the
+    lowest wind speed, or "beyond mode m" when the computed modes capture less than half of it."""
+    def names_of(tracked):
+        y = _modal_coordinates(modes, asm, tracked.vectors[-1])
+        captured = np.sum(np.abs(y) ** 2, axis=0)
+        mnorm = np.real(np.einsum("ib,ib->b", tracked.vectors[-1].conj(), asm.M @ tracked.vectors[-1]))
+        dominant = np.argmax(np.abs(y), axis=0)
+        return [modes.labels[r] if captured[b] > 0.5 * mnorm[b] else f"beyond mode {len(modes.labels)}"
+                for b, r in enumerate(dominant)]
+
+    return names_of
+
+
+def direct_participation(modes, asm, vector) -> pd.DataFrame:
+    """The natural modes' share of a direct eigenvector (projected on them): one row per mode."""
+    if vector is None:
+        return pd.DataFrame(columns=DIRECT_PARTICIPATION_COLUMNS)
+    y = _modal_coordinates(modes, asm, vector[:, None])[:, 0]
+    amplitude = np.abs(y)
+    reference = y[np.argmax(amplitude)]
+    mnorm = np.real(vector.conj() @ (asm.M @ vector))
+    return pd.DataFrame({
+        "mode": np.arange(1, len(y) + 1),  # numbered from 1, as everywhere a user reads them
+        "label": list(modes.labels),
+        "omega": modes.omega,
+        "amplitude": amplitude / amplitude.max(),
+        "mass_weighted": amplitude / amplitude.max(),
+        "phase_deg": np.degrees(np.angle(y / reference)),
+        "energy_share": amplitude**2 / mnorm,
+    })
+
+
 def modal_damping_table(labels, omega, damping_ratio, numbers=None) -> pd.DataFrame:
     """One row per mode: its number (from 1; ``numbers`` where the modes are a selection), label,
     omega (rad/s) and the damping ratio it gets (-)."""
