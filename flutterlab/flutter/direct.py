@@ -30,6 +30,8 @@ import numpy as np
 
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
+from ..fem.modal import natural_modes
+from ..modes import Modes
 from . import inputs, plausibility
 from .analysis import run
 from .arnoldi import ArnoldiStrategy
@@ -183,9 +185,6 @@ def direct_problem(model, rho=1.25, damping=0.0, aero="consistent", n_modes_for_
 
 
 def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
-    from ..fem.modal import natural_modes
-    from ..modes import Modes
-
     asm, rho = checked.asm, checked.rho
     B_ref = asm.B_ref
     massive = int(np.count_nonzero(asm.M.diagonal() > 0))
@@ -220,7 +219,7 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     At each K the roots of the full problem that continue the ``n_branches`` lowest natural
     modes (default 30, the modes used to name them; ``None`` for all, dense solver only)
     are found -- by frequency and shape, matched to the reduced problem on those modes
-    (:class:`ModalPredictor`) -- and only these are tracked, searched for crossings and
+    (:class:`.predictor.ModalPredictor`) -- and only these are tracked, searched for crossings and
     refined: a cable-stayed bridge has hundreds of lightly damped stay and tower branches far
     above the deck's flutter frequency, and stiffness-proportional damping puts overdamped
     roots near the real axis; neither can flutter.  Natural modes whose Rayleigh ratio
@@ -229,7 +228,7 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     ``solver``: "dense" (every root of the 2n x 2n companion matrix; the reference, for
     small models), "sparse" (from PROJECTED_DOF DOFs nonlinear Rayleigh-Ritz from the natural
     modes, :mod:`.projected`; below, and where it does not converge, shift-invert Arnoldi,
-    :mod:`.sparse`) or "auto" (dense below AUTO_SPARSE_DOF DOFs); ``result.problem.counts``
+    :mod:`.arnoldi`) or "auto" (dense below AUTO_SPARSE_DOF DOFs); ``result.problem.counts``
     says how many K each path solved.  ``damping``: one ratio (Rayleigh through modes 1 and
     ``n_modes_for_damping``) or ``((omega_1, xi_1), (omega_2, xi_2))``; a ratio above 0.2 is refused as a likely percentage (write a real one as ``"50%"``).  ``K``: the
     grid of reduced frequencies on the first deck's width (default: as :func:`multimode`).

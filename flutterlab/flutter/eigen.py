@@ -23,7 +23,7 @@ frequency (:func:`solve_companion`; its followed modes are damped below OVERDAMP
 stiffness-proportional damping of the axial modes) and hundreds of stay and pylon roots: its
 branches are the roots that continue the followed natural modes, matched by frequency and
 shape to the reduced problem on those modes (:func:`.matching.select_continuing`), never chosen by an
-oscillation threshold.  The sparse solver (:mod:`.sparse`) computes only the roots near them.
+oscillation threshold.  The sparse strategies (:mod:`.projected`, :mod:`.arnoldi`) compute only the roots near them.
 
 Every root carries an error estimate (:func:`.sparse.error_estimate`): a damping within it of
 zero is round-off and carries no sign (``analysis``).  Refinement uses Newton's method on one

@@ -24,6 +24,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from ..errors import AnalysisInputError
+from ..fem.modal import modal
 from . import inputs
 from .direct import rayleigh_coefficients
 from .pk import PK_TOLERANCE, _as_speeds, _Branches, _MeasuredRange, _run
@@ -140,8 +141,6 @@ def in_wind_direct(model, U, rho=1.25, damping=0.0, aero="consistent", n_modes_f
     :func:`in_wind` (same columns and ``.attrs``; ``method`` "p-k direct"), whose onset agrees with
     :func:`direct`'s where both find flutter.
     """
-    from ..fem import modal
-
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
     speeds = _as_speeds(U)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import AnalysisInputError
+
 _QUANTITIES = {
     "damping_ratio": ("damping ratio  ζ = -σ/|λ|", 1.0),
     "log_decrement": ("logarithmic decrement  δ = -2πσ/ω", 1.0),
@@ -21,8 +23,6 @@ _FONT = {"tick": 14, "label": 15, "title": 16, "suptitle": 17, "legend": 14}
 
 
 def _check_quantity(quantity):
-    from ..errors import AnalysisInputError
-
     if quantity not in _QUANTITIES:
         raise AnalysisInputError(f"quantity must be one of {sorted(_QUANTITIES)}, got {quantity!r}")
     return _QUANTITIES[quantity][0]
