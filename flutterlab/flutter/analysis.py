@@ -16,16 +16,14 @@ import numpy as np
 from . import grid as grids
 from .eigen import sweep
 from .onset import interpolated_crossings, local_point, refine
-from .result import branch_table, critical_state, onset_table, searched_ranges, summary_message
+from .result import SolvedRun, branch_table, critical_state, onset_table, searched_ranges, summary_message
+from .sparse import ERROR_SAFETY
 from .tracking import track
 
 #: A damping ratio below this is numerically zero: a neutral branch must not produce
 #: crossings from round-off (a lateral mode with no aerodynamic damping at all).
 ZERO_DAMPING_RATIO = 1e-9
-#: ... and so is a damping within this many times the solve's own error bound
-#: (:func:`.sparse.error_estimate`, which grows with the model): a crossing is real only
-#: when sigma changes sign by more than the solve can resolve.
-ERROR_SAFETY = 10.0
+#: ... and so is a damping within ERROR_SAFETY times the solve's own error bound (:mod:`.sparse`).
 
 
 def _neutral(lam, error, scale):
@@ -79,19 +77,19 @@ def solve_grid(problem, K, refine_grid: bool):
 def run(problem, K, refine_grid: bool, names_of):
     """Solve, track, find and refine every crossing. ``names_of(tracked)`` names the branches.
 
-    Returns ``(tracked, crossings, critical, tables...)`` as a dict for the solvers to wrap.
+    Returns a :class:`.result.SolvedRun` for the solvers to report (:func:`.result.reported`).
     """
     tracked = solve_grid(problem, K, refine_grid)
     crossings = [refine(c, problem, problem.B_ref) for c in interpolated_crossings(tracked, problem.B_ref)]
     names = names_of(tracked)
     critical = critical_state(crossings, names)
     K_searched = (float(tracked.K[0]), float(tracked.K[-1]))
-    return {
-        "tracked": tracked,
-        "branches": branch_table(tracked, problem.B_ref, names),
-        "onsets": onset_table(crossings, names),
-        "critical": critical,
-        "K_searched": K_searched,
-        "message": summary_message(critical, crossings, tracked, problem.B_ref, K_searched, names),
-        "searched": searched_ranges(tracked, problem.B_ref, names),
-    }
+    return SolvedRun(
+        tracked=tracked,
+        branches=branch_table(tracked, problem.B_ref, names),
+        onsets=onset_table(crossings, names),
+        critical=critical,
+        K_searched=K_searched,
+        message=summary_message(critical, crossings, tracked, problem.B_ref, K_searched, names),
+        searched=searched_ranges(tracked, problem.B_ref, names),
+    )

@@ -239,7 +239,7 @@ def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_
     grid, refine_grid = inputs.frequency_grid(K, checked.terms, checked.asm.B_ref)
     problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
     out = run(problem, grid, refine_grid, direct_branch_names(modes, problem.asm))
-    critical = out["critical"]
+    critical = out.critical
     participation = direct_participation(modes, problem.asm, None if critical is None else critical.vector)
     a0, a1 = problem.rayleigh
     with np.errstate(divide="ignore"):

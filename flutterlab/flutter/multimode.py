@@ -81,7 +81,7 @@ def multimode(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     prepared = inputs.modal_run(modes, use, rho, damping, K, aero)
     problem = ModalProblem.of(prepared)
     out = run(problem, prepared.grid, prepared.refine_grid, modal_branch_names(prepared.modes))
-    critical = out["critical"]
+    critical = out.critical
     participation = modal_participation(prepared.modes, None if critical is None else critical.vector,
                                         prepared.numbers)
     return reported(out, participation, "multimode", prepared.aero, problem,

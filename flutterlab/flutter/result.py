@@ -145,11 +145,25 @@ class FlutterResult:
         return f"FlutterResult({self.method}, {self.aero}: {self.message})"
 
 
-def reported(out: dict, participation, method: str, aero: str, problem, modal_damping, inputs=None) -> FlutterResult:
-    """The :class:`FlutterResult` of a solved run (``out``: what :func:`.analysis.run` returns)."""
-    return FlutterResult(out["branches"], out["onsets"], out["critical"], participation,
-                         out["K_searched"], out["message"], method=method, aero=aero, problem=problem,
-                         inputs=inputs or {}, searched=out["searched"], modal_damping=modal_damping)
+@dataclass(frozen=True)
+class SolvedRun:
+    """What :func:`.analysis.run` found: the tracked branches and the tables a result reports."""
+
+    tracked: object
+    branches: pd.DataFrame
+    onsets: pd.DataFrame
+    critical: CriticalState | None
+    K_searched: tuple[float, float]
+    message: str
+    searched: pd.DataFrame
+
+
+def reported(solved: SolvedRun, participation, method: str, aero: str, problem, modal_damping,
+             inputs=None) -> FlutterResult:
+    """The :class:`FlutterResult` of a solved run."""
+    return FlutterResult(solved.branches, solved.onsets, solved.critical, participation,
+                         solved.K_searched, solved.message, method=method, aero=aero, problem=problem,
+                         inputs=inputs or {}, searched=solved.searched, modal_damping=modal_damping)
 
 
 MODAL_PARTICIPATION_COLUMNS = ["mode", "label", "omega", "amplitude", "mass_weighted", "phase_deg"]

@@ -13,9 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .analysis import ERROR_SAFETY
 from .eigen import newton_eigenpair
-from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate
+from .sparse import ERROR_SAFETY, RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate
 
 #: Branches per shift (adjacent in frequency): ARPACK's cost grows as the square of the roots asked.
 CLUSTER = 10

@@ -24,6 +24,10 @@ from ..errors import ModelError
 
 #: A returned root must satisfy Eq. (14) to this relative residual (backward error).
 RESIDUAL_TOLERANCE = 1e-10
+#: A damping within this many times the solve's own error bound (:func:`error_estimate`, which grows
+#: with the model) is zero: a crossing is real only when sigma changes sign by more than the solve can
+#: resolve (:mod:`.analysis`), and a root whose damping's sign is unresolved is polished (:mod:`.roots`).
+ERROR_SAFETY = 10.0
 
 
 class SolverError(ModelError):
