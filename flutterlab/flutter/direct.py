@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
 from ..fem.modal import natural_modes
@@ -175,7 +176,7 @@ def _rayleigh(damping, n_modes_for_damping, modes):
     return rayleigh_coefficients([(omega[0], xi), (omega[n_modes_for_damping - 1], xi)])
 
 
-def direct_problem(model, rho=1.25, damping=0.0, aero="consistent", n_modes_for_damping=2,
+def direct_problem(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", n_modes_for_damping=2,
                    n_branches=NAMING_MODES, solver="auto"):
     """``(DirectProblem, Modes)``: the eigenproblem :func:`direct` solves and the natural modes naming
     its branches (arguments as :func:`direct`).  For analyses at given K (sensitivity, left
@@ -212,7 +213,7 @@ def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
     return problem, modes
 
 
-def direct(model, rho=1.25, damping=0.0, K=None, aero="consistent", n_modes_for_damping=2,
+def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consistent", n_modes_for_damping=2,
            n_branches=NAMING_MODES, solver="auto") -> FlutterResult:
     """Full-order flutter analysis of a :class:`flutterlab.fem.Model` (Eqs. 13-17).
 

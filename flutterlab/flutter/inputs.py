@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
+from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError, ExtrapolationError, ModelError, ModeSelectionError
 from ..fem.assembly import assemble
 from ..fem.model import Model
@@ -25,7 +26,7 @@ AERO_KINDS = ("consistent", "lumped")
 #: The direct solver's ``solver`` choices.
 SOLVERS = ("auto", "dense", "sparse")
 #: What :func:`.multimode.multimode` uses when neither the caller nor the modes give a value.
-DEFAULT_RHO, DEFAULT_DAMPING = 1.25, 0.0
+DEFAULT_RHO, DEFAULT_DAMPING = AIR_DENSITY, DAMPING_RATIO  # the names the solvers used before defaults.py
 
 
 def air_density(rho) -> float:

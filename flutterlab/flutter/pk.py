@@ -51,6 +51,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
 from . import inputs
 from .analysis import ZERO_DAMPING_RATIO
@@ -437,7 +438,7 @@ def _followed(modes, follow):
     return sorted(set(index))
 
 
-def in_wind(modes, U, use=None, rho=1.25, damping=0.0, aero="consistent", follow=None,
+def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", follow=None,
             tol=PK_TOLERANCE, max_iter=PK_ITERATIONS) -> pd.DataFrame:
     """In-wind frequencies and damping of every branch at the wind speeds ``U``: the p-k method.
 

@@ -24,6 +24,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from ..fem.assembly import assemble
+from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
 from ..fem.modal import modal
 from . import inputs
@@ -133,7 +134,7 @@ def _rayleigh_pairs(damping, n_modes_for_damping, omega):
     return rayleigh_coefficients([(omega[0], xi), (omega[n_modes_for_damping - 1], xi)])
 
 
-def in_wind_direct(model, U, rho=1.25, damping=0.0, aero="consistent", n_modes_for_damping=2,
+def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", n_modes_for_damping=2,
                    n_branches=DEFAULT_BRANCHES, tol=PK_TOLERANCE, max_iter=DIRECT_ITERATIONS):
     """In-wind frequencies and damping of a :class:`flutterlab.fem.Model` by the p-k method, full order.
 
