@@ -122,3 +122,59 @@ def nodal_section_matrix(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck node
     S[1, :3] = d_p
     S[2, 3:] = d_alpha
     return S
+
+
+# ---------------------------------------------------------------------------------------------------
+# Static force coefficients and turbulence: the wind-tunnel convention mapped to Eq. (1)'s axes
+# ---------------------------------------------------------------------------------------------------
+#
+# Wind-tunnel convention (the IABSE TG3.1 benchmark's): drag C_D positive downwind and referenced to
+# the depth D, lift C_L positive **upward** and referenced to B, moment C_M positive nose-up and
+# referenced to B^2; slopes per radian of nose-up incidence.  Eq. (1)'s axes: L down, D downwind,
+# M nose-up, all referenced to B (L = q B c_L, D = q B c_D, M = q B^2 c_M, q = rho U^2 / 2), so
+#
+#     c_L = -C_L,   c_D = (D / B) C_D,   c_M = C_M     (and the same for the slopes).
+#
+# Turbulence: u along the mean wind (downwind, the direction of p), w **upward** (against h).  The
+# relative wind on the still deck is (U + u) downwind and w upward, at the angle of attack w / U
+# nose-up; linearized, the buffeting forces per unit length in Eq. (1)'s axes are
+#
+#     [L_b, D_b, M_b]^T = (rho U B / 2) [[2 c_L, c_L' - c_D], [2 c_D, c_D' + c_L], [2 B c_M, B c_M']] [u, w]^T,
+#
+# the same linearization that gives the quasi-steady derivatives (a heave velocity hdot down is a
+# gust w = hdot up, a sway velocity pdot downwind a gust u = -pdot).
+
+#: Signs taking (drag, lift, moment) of the wind-tunnel convention to (D, L, M) of Eq. (1).
+WIND_TUNNEL_SIGNS = {"drag": +1.0, "lift": -1.0, "moment": +1.0}
+
+
+def static_coefficients_eq1(B, D, CD, CL, CM, dCD=0.0, dCL=0.0, dCM=0.0):
+    """Wind-tunnel static coefficients as ``(c, dc)``, each ``(c_L, c_D, c_M)`` in Eq. (1)'s axes.
+
+    ``c_L`` lift positive down and ``c_D`` drag downwind, both referenced to ``B``; ``c_M`` moment
+    nose-up referenced to ``B^2``; ``dc`` the slopes per radian of (nose-up) alpha.  Rows in the order
+    L, D, M of the aerodynamic bases (``flutterlab._generated.section_aero_basis``).
+    """
+    depth = D / B
+    c = np.array([WIND_TUNNEL_SIGNS["lift"] * CL, WIND_TUNNEL_SIGNS["drag"] * depth * CD,
+                  WIND_TUNNEL_SIGNS["moment"] * CM])
+    dc = np.array([WIND_TUNNEL_SIGNS["lift"] * dCL, WIND_TUNNEL_SIGNS["drag"] * depth * dCD,
+                   WIND_TUNNEL_SIGNS["moment"] * dCM])
+    return c, dc
+
+
+def buffeting_force_matrix(B, c, dc) -> np.ndarray:
+    """``Bq`` (3, 2): the buffeting forces (L, D, M) of Eq. (1) per ``rho U B / 2`` and unit (u, w).
+
+    ``c``, ``dc`` as returned by :func:`static_coefficients_eq1`; u downwind, w upward.
+    """
+    cL, cD, cM = c
+    dL, dD, dM = dc
+    return np.array([[2 * cL, dL - cD], [2 * cD, dD + cL], [2 * B * cM, B * dM]], dtype=float)
+
+
+def wind_tunnel_for_quasi_steady(B, D, CD, CL, CM, dCD, dCL, dCM):
+    """The arguments of ``FlutterDerivatives.quasi_steady`` (drag referenced to B, lift upward, moment
+    nose-up, as its closed forms take them) from the wind-tunnel coefficients."""
+    depth = D / B
+    return dict(C_D=depth * CD, C_L=CL, C_M=CM, dC_D=depth * dCD, dC_L=dCL, dC_M=dCM)

@@ -40,3 +40,8 @@ class FlutterlabWarning(UserWarning):
 
 class FlutterlabDeprecationWarning(DeprecationWarning):
     """A name that moved or changed in the 0.2 redesign; the message says what to use instead."""
+
+
+class WindDataError(FlutterlabError):
+    """Wind data (static coefficients, a coefficient table, turbulence, admittance) that cannot be used
+    (names the file, row and column, or the argument)."""
