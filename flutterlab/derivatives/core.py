@@ -217,9 +217,13 @@ class FlutterDerivatives:
                               "Theodorsen (thin airfoil), tabulated")
 
     @classmethod
-    def quasi_steady(cls, C_D, C_L, C_M, dC_D, dC_L, dC_M, K=None, pitch_lever=0.0, extrapolate="raise"):
+    def quasi_steady(cls, C_D=None, C_L=None, C_M=None, dC_D=None, dC_L=None, dC_M=None, K=None, pitch_lever=0.0,
+                     extrapolate="raise"):
         """Quasi-steady derivatives from static coefficients and their slopes.
 
+        ``FlutterDerivatives.quasi_steady(coefficients)`` takes a
+        :class:`flutterlab.wind.StaticCoefficients` (wind-tunnel convention, drag referenced to the
+        depth D; mapped by :func:`flutterlab.conventions.wind_tunnel_for_quasi_steady`).  Otherwise:
         ``C_D`` (downwind), ``C_L`` (**upward**, the wind-tunnel sense), ``C_M`` (nose-up),
         all normalized by the deck width B (``D = q B C_D``, ``M = q B^2 C_M``); the
         slopes ``dC_* = dC_*/d alpha`` per radian.  ``pitch_lever`` m (in units of B)
@@ -228,6 +232,12 @@ class FlutterDerivatives:
         Formulas and derivation: :mod:`flutterlab._closed_forms`.
         ``K=None`` gives the analytic set, an array K a tabulated one.
         """
+        if hasattr(C_D, "quasi_steady_arguments"):  # a StaticCoefficients (duck-typed: wind sits beside us)
+            given = [C_L, C_M, dC_D, dC_L, dC_M]
+            if any(value is not None for value in given):
+                raise AnalysisInputError("quasi_steady: give either a StaticCoefficients or the six coefficients")
+            arguments = C_D.quasi_steady_arguments()
+            C_D, C_L, C_M, dC_D, dC_L, dC_M = (arguments[n] for n in ("C_D", "C_L", "C_M", "dC_D", "dC_L", "dC_M"))
         coefficients = [_validate.number(c, name, "quasi_steady", AnalysisInputError, limit=1e3)
                         for c, name in zip((C_D, C_L, C_M, dC_D, dC_L, dC_M),
                                            ("C_D", "C_L", "C_M", "dC_D", "dC_L", "dC_M"))]
@@ -324,11 +334,40 @@ class FlutterDerivatives:
         _, series, absent = _derivative_table.parse_table(source, header_label, cells, rows, missing)
         return cls(series=series, absent=absent, extrapolate=extrapolate, name=source)
 
+    def extended_by(self, other, columns=None, ends=("low_K", "high_K")):
+        """These derivatives with the ``columns`` continued beyond their measured range by ``other``.
+
+        Inside a column's measured points the table's interpolant is used; beyond them (at K below
+        the range, ``"low_K"``: Ured above the table, and/or above it, ``"high_K"``) the values of
+        ``other`` (any set with ``evaluate``, e.g. :meth:`quasi_steady`), instead of the extrapolation
+        rule.  ``columns`` default: every measured derivative.  The extended columns no longer limit
+        :attr:`K_range` at the extended ends; the others keep the policy ``extrapolate``.
+        """
+        if self.is_analytic:
+            raise DerivativeDataError(f"{self.name}: an analytic set has no measured range to extend")
+        if not hasattr(other, "evaluate"):
+            raise DerivativeDataError(f"extended_by needs a set of derivatives (with evaluate), got "
+                                      f"{type(other).__name__}")
+        columns = list(self._series) if columns is None else list(columns)
+        for name in columns:
+            self.measured(name)  # checks the name
+            if name not in self._series:
+                raise DerivativeDataError(f"{self.name}: {name} is not measured, nothing to extend")
+        ends = (ends,) if isinstance(ends, str) else tuple(ends)
+        for end in ends:
+            _validate.choice(end, ("low_K", "high_K"), "ends", DerivativeDataError, "extended_by")
+        new = type(self)(series=self._series, absent=self.absent, extrapolate=self.extrapolate,
+                         name=f"{self.name}, {', '.join(columns)} extended by {getattr(other, 'name', 'another set')}")
+        new._extension = (other, tuple(columns), ends)
+        return new
+
     def with_extrapolation(self, extrapolate):
         """The same derivatives under another extrapolation policy."""
         if self.is_analytic:
             return self
-        return type(self)(series=self._series, absent=self.absent, extrapolate=extrapolate, name=self.name)
+        new = type(self)(series=self._series, absent=self.absent, extrapolate=extrapolate, name=self.name)
+        new._extension = self._extension
+        return new
 
     # ------------------------------------------------------------------ evaluation
     @property
@@ -340,8 +379,44 @@ class FlutterDerivatives:
         """``(K_min, K_max)`` where every measured derivative is interpolated, not extrapolated."""
         if self.is_analytic:
             return 0.0, float("inf")
-        ranges = [g.K_range for g in self._groups]
+        ranges = [self._group_range(g) for g in self._groups]
         return max(r[0] for r in ranges), min(r[1] for r in ranges)
+
+    _extension = None
+
+    def _group_range(self, group):
+        """A group's K range, opened at the ends its columns are all extended (:meth:`extended_by`)."""
+        lo, hi = group.K_range
+        if self._extension is None:
+            return lo, hi
+        other, columns, ends = self._extension
+        if all(name in columns for name in group.names):
+            other_lo, other_hi = getattr(other, "K_range", (0.0, float("inf")))
+            if "low_K" in ends:
+                lo = other_lo
+            if "high_K" in ends:
+                hi = other_hi
+        return lo, hi
+
+    def _extend(self, K, out):
+        """Replace the extended columns beyond their own points by the other set's values."""
+        other, columns, ends = self._extension
+        values = None
+        for group in self._groups:
+            lo, hi = group.K_range
+            beyond = np.zeros(K.shape, dtype=bool)
+            if "low_K" in ends:
+                beyond |= K < lo
+            if "high_K" in ends:
+                beyond |= K > hi
+            if not beyond.any():
+                continue
+            if values is None:
+                values = other.evaluate(K)
+            for name, i in zip(group.names, group.index):
+                if name in columns:
+                    out[..., i] = np.where(beyond, values[..., i], out[..., i])
+        return out
 
     def evaluate(self, K) -> np.ndarray:
         """The 18 derivatives (..., 18) at ``K`` (any shape), in DERIVATIVE_NAMES order."""
@@ -354,6 +429,8 @@ class FlutterDerivatives:
         out = np.zeros(K.shape + (len(DERIVATIVE_NAMES),))
         for group in self._groups:
             out[..., group.index] = group.evaluate(ured, self.extrapolate)
+        if self._extension is not None:
+            out = self._extend(K, out)
         return out
 
     def derivative_K(self, K) -> np.ndarray:
@@ -405,7 +482,9 @@ class FlutterDerivatives:
                 raise DerivativeDataError(
                     f"{self.name}: {name} needs {old.values.size} finite values, got shape {new.shape}")
             series[name] = _derivative_table.Series(name, old.ured, new)
-        return type(self)(series=series, absent=self.absent, extrapolate=self.extrapolate, name=self.name)
+        result = type(self)(series=series, absent=self.absent, extrapolate=self.extrapolate, name=self.name)
+        result._extension = self._extension
+        return result
 
     def scaled(self, factors):
         """The derivatives with curves multiplied: ``{name: factor}`` (``FD_i -> s_i FD_i``); a factor
@@ -424,7 +503,7 @@ class FlutterDerivatives:
 
     def _check_range(self, K):
         for group in self._groups:
-            K_lo, K_hi = group.K_range
+            K_lo, K_hi = self._group_range(group)
             outside = (K < K_lo * (1 - 1e-12)) | (K > K_hi * (1 + 1e-12))
             if np.any(outside):
                 raise ExtrapolationError(
