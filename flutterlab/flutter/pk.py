@@ -95,6 +95,18 @@ class _MeasuredRange:
         return f"K = {K:.4g} outside the derivatives' measured range [{lo:.4g}, {hi:.4g}] (extrapolate='raise')"
 
 
+def aeroelastic_matrices(problem, U, omega):
+    """``(C_ae, K_ae)`` (N, n, n): Scanlan's velocity and displacement parts of the modal self-excited
+    forces at (U, omega) (N,) (module docstring): ``C_ae = omega Im A_ae``, ``K_ae = omega^2 Re A_ae``
+    with ``A_ae(K = B_ref omega / U)`` of a :class:`ModalProblem` (the buffeting transfer function uses
+    the same split)."""
+    U, omega = np.asarray(U, dtype=float), np.asarray(omega, dtype=float)
+    K = problem.B_ref * omega / U
+    aero = problem.mass_stack(K) - problem.mass  # A_ae(K), (N, n, n)
+    w = omega[:, None, None]
+    return w * aero.imag, w**2 * aero.real
+
+
 class _PKProblem:
     """The modal matrices of the p-k equation at given (U, omega), batched over roots."""
 
@@ -119,11 +131,9 @@ class _PKProblem:
 
     def roots(self, U, omega):
         """All oscillatory roots (N, 2n) and shapes (N, n, 2n) of the p-k equation at (U, omega)."""
-        K = self.B_ref * omega / U
-        aero = self.problem.mass_stack(K) - self.problem.mass  # A_ae(K), (N, n, n)
-        w = omega[:, None, None]
-        damping = self.problem.damping - w * aero.imag        # C - C_ae
-        stiffness = self.problem.stiffness - w**2 * aero.real  # K_s - K_ae
+        C_ae, K_ae = aeroelastic_matrices(self.problem, U, omega)
+        damping = self.problem.damping - C_ae        # C - C_ae
+        stiffness = self.problem.stiffness - K_ae    # K_s - K_ae
         n = self.n
         state = np.zeros((len(omega), 2 * n, 2 * n))
         state[:, :n, :n] = -self.mass_inv @ damping
