@@ -42,10 +42,12 @@ _PUBLIC = {
     "read_csv_with_std": "flutterlab.uncertainty",
     "map_analyses": "flutterlab.uncertainty",
     "study": "flutterlab.uncertainty",
+    "StaticCoefficients": "flutterlab.wind",
+    "Turbulence": "flutterlab.wind",
 }
 #: Names that are modules: ``flutterlab.sensitivity`` is the module, callable as its function
 #: ``sensitivity(result)`` (so the name means the same whether the submodule was imported first).
-_MODULES = {"sensitivity": "flutterlab.sensitivity"}
+_MODULES = {"sensitivity": "flutterlab.sensitivity", "buffeting": "flutterlab.buffeting"}
 
 __all__ = sorted(set(_PUBLIC) | set(_MODULES))
 

@@ -1,0 +1,25 @@
+r"""Expected extremes: Davenport's peak factor.
+
+For a stationary Gaussian response of standard deviation sigma, spectral moments ``m0``, ``m2`` (one-sided,
+Hz) and zero up-crossing rate ``nu = sqrt(m2 / m0)``, the expected largest value over a duration T is
+``mean + g sigma`` with (Davenport 1964)
+
+.. math:: g = \sqrt{2 \ln(\nu T)} + \frac{0.5772}{\sqrt{2 \ln(\nu T)}} .
+
+It holds for ``nu T`` well above one; below ``nu T = e`` (too few cycles) ``nu T`` is taken as ``e``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: The default duration of the extremes (s): 10 minutes.
+DEFAULT_DURATION = 600.0
+EULER_GAMMA = 0.5772156649
+
+
+def davenport_peak_factor(nu, duration=DEFAULT_DURATION):
+    """Davenport's peak factor for up-crossing rates ``nu`` (Hz) over ``duration`` (s)."""
+    n = np.maximum(np.asarray(nu, dtype=float) * float(duration), np.e)
+    root = np.sqrt(2 * np.log(n))
+    return root + EULER_GAMMA / root

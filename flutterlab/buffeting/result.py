@@ -1,0 +1,134 @@
+"""The result of :func:`flutterlab.buffeting`: RMS, spectra, mean and peak responses, plots."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..errors import AnalysisInputError
+from .peak import DEFAULT_DURATION, davenport_peak_factor
+
+#: Output DOFs, in the order of the tables' columns (m, m, rad).
+DOFS = ("p", "h", "alpha")
+
+
+def _integrate(f, S):
+    """Trapezoidal integral over the last frequency axis of S (N_U, N_f, ...) plus the rectangle [0, f_0]."""
+    df = np.diff(f, axis=1)
+    shape = df.shape + (1,) * (S.ndim - 2)
+    inner = 0.5 * (S[:, 1:] + S[:, :-1]) * df.reshape(shape)
+    return inner.sum(axis=1) + S[:, 0] * f[:, :1].reshape((f.shape[0],) + (1,) * (S.ndim - 2))
+
+
+class BuffetingResult:
+    """RMS (``.rms``), mean (``.mean``) and peak (``.peak()``) responses at every deck station and speed.
+
+    ``.rms``: DataFrame with one row per (U, node): ``U, node, x, p, h, alpha`` (m, m, rad);
+    ``.mean``: the same columns for the mean-wind static response; ``.spectra(node)``: the one-sided
+    response PSD of each DOF (per Hz); ``.modal_rms``: the modal standard deviations;
+    ``.convergence``: the largest relative change of an RMS when every other frequency is dropped;
+    ``.pk``: the p-k table used to place the frequencies (and check the onset); ``.inputs``.
+    """
+
+    def __init__(self, modes, speeds, frequencies, modal_psd, mean_modal, pk, inputs, keep_spectra=True):
+        self.modes = modes
+        self.speeds = speeds
+        self.frequencies = frequencies
+        self.pk = pk
+        self.inputs = inputs
+        deck = modes.deck_shapes
+        self.shapes = np.stack([deck.p, deck.h, deck.alpha], axis=1).astype(float)  # (n, 3, m)
+        n = self.shapes.shape[0]
+        self.nodes = np.asarray(deck.node) if deck.node is not None else np.arange(n)
+        self.x = np.asarray(deck.xyz)[:, 0] if deck.xyz is not None else np.asarray(deck.s, dtype=float)
+        S = modal_psd.real  # the variances need the real (co-spectral) part only
+        self.modal_covariance = _integrate(frequencies, S)                                   # (N_U, m, m)
+        self.modal_second_moment = _integrate(frequencies, (frequencies**2)[..., None, None] * S)
+        coarse = _integrate(frequencies[:, ::2], S[:, ::2])
+        self.modal_psd = modal_psd if keep_spectra else None
+        self.mean_modal = mean_modal
+        variance = self._nodal(self.modal_covariance)
+        coarse_variance = self._nodal(coarse)
+        rms = np.sqrt(np.maximum(variance, 0.0))
+        scale = rms.max(axis=1, keepdims=True)  # per speed and DOF: changes relative to the largest RMS
+        with np.errstate(invalid="ignore", divide="ignore"):
+            change = np.abs(np.sqrt(np.maximum(coarse_variance, 0)) - rms) / np.where(scale > 0, scale, 1)
+        self.convergence = float(np.nanmax(change))
+        self._variance, self._m2 = variance, self._nodal(self.modal_second_moment)
+        self.rms = self._frame(rms)
+        self.mean = self._frame(np.einsum("nim,um->uni", self.shapes, mean_modal))
+        self.modal_rms = pd.DataFrame(np.sqrt(np.maximum(np.diagonal(self.modal_covariance, axis1=1, axis2=2), 0)),
+                                      index=pd.Index(speeds, name="U"), columns=list(modes.labels))
+
+    def _nodal(self, modal):
+        """``phi V phi^T`` diagonals at every station: (N_U, n, 3)."""
+        return np.einsum("nim,umk,nik->uni", self.shapes, modal, self.shapes)
+
+    def _frame(self, values):
+        n_U, n = values.shape[0], values.shape[1]
+        frame = pd.DataFrame({"U": np.repeat(self.speeds, n), "node": np.tile(self.nodes, n_U),
+                              "x": np.tile(self.x, n_U)})
+        for i, dof in enumerate(DOFS):
+            frame[dof] = values[:, :, i].ravel()
+        return frame
+
+    def _station(self, node):
+        if node is None:  # midspan: the station nearest the middle of the deck
+            return int(np.argmin(np.abs(self.x - 0.5 * (self.x.min() + self.x.max()))))
+        match = np.flatnonzero(self.nodes == node)
+        if match.size == 0:
+            raise AnalysisInputError(f"buffeting result: no deck node {node!r}; nodes are {self.nodes[:5].tolist()}"
+                                     f"{' ...' if self.nodes.size > 5 else ''}")
+        return int(match[0])
+
+    def spectra(self, node=None) -> pd.DataFrame:
+        """One-sided response PSD (per Hz) of p, h, alpha at ``node`` (default midspan): one row per (U, f)."""
+        if self.modal_psd is None:
+            raise AnalysisInputError("buffeting result: spectra were not kept (keep_spectra=False)")
+        phi = self.shapes[self._station(node)]                                   # (3, m)
+        S = np.einsum("im,ufmk,ik->ufi", phi, self.modal_psd, phi).real
+        f = self.frequencies
+        frame = pd.DataFrame({"U": np.repeat(self.speeds, f.shape[1]), "f_Hz": f.ravel()})
+        for i, dof in enumerate(DOFS):
+            frame[f"S_{dof}"] = S[:, :, i].ravel()
+        return frame
+
+    def peak(self, duration=DEFAULT_DURATION) -> pd.DataFrame:
+        """Expected extremes over ``duration`` s: ``mean +/- g sigma`` with Davenport's peak factor g.
+
+        Columns U, node, x and, per DOF, ``{dof}_max``, ``{dof}_min`` and the peak factor ``g_{dof}``.
+        """
+        with np.errstate(invalid="ignore", divide="ignore"):
+            nu = np.sqrt(np.where(self._variance > 0, self._m2 / self._variance, 0.0))
+        g = davenport_peak_factor(nu, duration)
+        sigma = np.sqrt(np.maximum(self._variance, 0))
+        frame = self.rms[["U", "node", "x"]].copy()
+        for i, dof in enumerate(DOFS):
+            mean = self.mean[dof].to_numpy()
+            frame[f"{dof}_max"] = mean + (g * sigma)[:, :, i].ravel()
+            frame[f"{dof}_min"] = mean - (g * sigma)[:, :, i].ravel()
+            frame[f"g_{dof}"] = g[:, :, i].ravel()
+        frame.attrs["duration"] = float(duration)
+        return frame
+
+    def plot(self, node=None):
+        """RMS against U at ``node`` (default midspan) and along the deck at every U; returns the Figure."""
+        import matplotlib.pyplot as plt
+
+        station = self._station(node)
+        fig, axes = plt.subplots(2, 3, figsize=(12, 6), constrained_layout=True)
+        units = {"p": "m", "h": "m", "alpha": "rad"}
+        for i, dof in enumerate(DOFS):
+            at = self.rms[self.rms["node"] == self.nodes[station]]
+            axes[0, i].plot(at["U"], at[dof], "o-")
+            axes[0, i].set(xlabel="U (m/s)", ylabel=f"RMS {dof} ({units[dof]})", title=f"node {self.nodes[station]}")
+            for U, rows in self.rms.groupby("U"):
+                axes[1, i].plot(rows["x"], rows[dof], label=f"{U:g} m/s")
+            axes[1, i].set(xlabel="x (m)", ylabel=f"RMS {dof} ({units[dof]})")
+        axes[1, 0].legend(fontsize="small")
+        return fig
+
+    def __repr__(self):
+        return (f"BuffetingResult({len(self.speeds)} speeds {self.speeds.min():g}..{self.speeds.max():g} m/s, "
+                f"{len(self.nodes)} nodes, {self.frequencies.shape[1]} frequencies per speed, "
+                f"convergence {self.convergence:.1e})")
