@@ -1,0 +1,170 @@
+"""flutterlab.buffeting against independent references: closed forms, the p-k damping, invariance.
+
+* SDOF under a white-noise force: ``sigma^2 = S0 pi f_n / (4 zeta k^2)`` (one-sided S0 per Hz; the
+  integral of |H|^2 in closed form).  The load is made white by an admittance callable that cancels the
+  w spectrum's shape (the admittance multiplies the amplitude, so its square cancels the PSD).
+* the aeroelastic damping: the same white load on the heave mode of a flat plate (Theodorsen) gives the
+  resonant closed form with the p-k damping ratio and frequency of :func:`flutterlab.in_wind`;
+* the quasi-steady limit: with quasi-steady derivatives, the self-excited stiffness at K -> 0 is the
+  aerostatic stiffness of the static coefficients' slopes;
+* the divergence speed of a section against ``U_d = sqrt(2 k_alpha / (rho B^2 dCM))``;
+* invariance: the full bridge mirrored (x -> -x, nodes in reverse order) gives the mirrored RMS.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+import flutterlab
+from flutterlab import FlutterDerivatives, Modes, StaticCoefficients, Turbulence
+from flutterlab.buffeting import divergence_speed, mean_response, section_divergence_speed
+from flutterlab.buffeting.analysis import ModalLoad
+from flutterlab.buffeting.static import static_matrices
+from flutterlab.conventions import DERIVATIVE_NAMES
+from flutterlab.errors import AnalysisInputError, FlutterlabError
+from flutterlab.flutter import in_wind
+from flutterlab.flutter.multimode import ModalProblem
+from flutterlab.flutter.pk import aeroelastic_matrices
+
+from shipped import BB3, FULL_BRIDGE_MODES
+
+B, MASS, INERTIA, F_H, F_A, RHO = 31.0, 22740.0, 2.47e6, 0.1, 0.278, 1.22
+ZERO = {name: 0.0 for name in DERIVATIVE_NAMES}
+
+
+def heave_mode(derivatives):
+    return Modes.section(B=B, mass=MASS, inertia=INERTIA, omega_h=2 * np.pi * F_H, omega_alpha=2 * np.pi * F_A,
+                         derivatives=derivatives).select(["V-1"])
+
+
+def white_w_load(U, wind, coefficients):
+    """An admittance making the lift PSD white at U, and the one-sided S0 (N^2/m^2/Hz... per modal unit)."""
+    S_w0 = wind.spectra(0.0, U)[1]
+
+    def chi(f_hat):
+        return np.sqrt(S_w0 / wind.spectra(f_hat * U / B, U)[1])
+
+    slope = coefficients.force_matrix()[0, 1]  # lift per (rho U B / 2) and unit w
+    return chi, (0.5 * RHO * U * B * slope) ** 2 * S_w0
+
+
+def test_sdof_white_noise_closed_form():
+    U, zeta = 30.0, 0.01
+    wind = Turbulence(Iu=0.0, Iw=0.05, Lwx=20.0)
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.0, CL=0.0, CM=0.0, dCL=2 * np.pi)
+    chi, S0 = white_w_load(U, wind, coefficients)
+    modes = heave_mode(FlutterDerivatives.theodorsen().scaled(ZERO))
+    result = flutterlab.buffeting(modes, [U], wind=wind, coefficients=coefficients, admittance=chi, rho=RHO,
+                                  damping=zeta, f_max=30 * F_H, n_base=2000)
+    k = MASS * (2 * np.pi * F_H) ** 2
+    expected = np.sqrt(S0 * np.pi * F_H / (4 * zeta * k**2))
+    assert result.rms["h"].iloc[0] == pytest.approx(expected, rel=2e-3)
+    # the admittance multiplies the amplitude: halving it halves the RMS (a PSD factor would give 1/sqrt 2)
+    half = flutterlab.buffeting(modes, [U], wind=wind, coefficients=coefficients, admittance=lambda x: 0.5 * chi(x),
+                                rho=RHO, damping=zeta, f_max=30 * F_H, n_base=2000)
+    assert half.rms["h"].iloc[0] == pytest.approx(0.5 * result.rms["h"].iloc[0], rel=1e-12)
+
+
+def test_aeroelastic_damping_is_the_pk_damping():
+    U, zeta_s = 20.0, 0.003
+    wind = Turbulence(Iu=0.0, Iw=0.05, Lwx=20.0)
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.0, CL=0.0, CM=0.0, dCL=2 * np.pi)
+    chi, S0 = white_w_load(U, wind, coefficients)
+    modes = heave_mode(FlutterDerivatives.theodorsen())
+    result = flutterlab.buffeting(modes, [U], wind=wind, coefficients=coefficients, admittance=chi, rho=RHO,
+                                  damping=zeta_s, f_max=30 * F_H, n_base=2000)
+    pk = in_wind(modes, np.linspace(2, U, 10), rho=RHO, damping=zeta_s)
+    row = pk[pk["U"] == U].iloc[0]
+    k = MASS * (2 * np.pi * row.f_Hz) ** 2
+    expected = np.sqrt(S0 * np.pi * row.f_Hz / (4 * row.damping_ratio * k**2))
+    assert row.damping_ratio > 10 * zeta_s  # the aerodynamic damping dominates
+    assert result.rms["h"].iloc[0] == pytest.approx(expected, rel=0.03)
+
+
+def test_quasi_steady_limit_is_the_aerostatic_stiffness():
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.6, CL=0.07, CM=0.03, dCD=2.1, dCL=4.4, dCM=1.2)
+    modes = Modes.section(B=B, mass=MASS, inertia=INERTIA, omega_h=2 * np.pi * F_H, omega_alpha=2 * np.pi * F_A,
+                          omega_p=2 * np.pi * 0.05, derivatives=FlutterDerivatives.quasi_steady(coefficients))
+    problem = ModalProblem(modes.omega, modes.generalized_mass, np.zeros(3), modes.aero_terms(), B, RHO)
+    U = 40.0
+    _, K_ae = aeroelastic_matrices(problem, np.array([U]), np.array([1e-4]))
+    _, K_st = static_matrices(modes, coefficients)
+    np.testing.assert_allclose(K_ae[0], 0.5 * RHO * U**2 * K_st, atol=1e-9 * np.abs(K_st).max() * U**2)
+
+
+def test_divergence_speed_of_a_section():
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.6, CL=0.07, CM=0.03, dCD=2.1, dCL=4.4, dCM=1.2)
+    modes = Modes.section(B=B, mass=MASS, inertia=INERTIA, omega_h=2 * np.pi * F_H, omega_alpha=2 * np.pi * F_A,
+                          omega_p=2 * np.pi * 0.05, derivatives=FlutterDerivatives.quasi_steady(coefficients))
+    k_alpha = INERTIA * (2 * np.pi * F_A) ** 2
+    U_d = section_divergence_speed(k_alpha, B, 1.2, RHO)
+    assert divergence_speed(modes, coefficients, RHO) == pytest.approx(U_d, rel=1e-12)
+    # the torsional mean response grows like 1 / (1 - (U / U_d)^2)
+    U = 0.5 * U_d
+    y = mean_response(modes, [U], coefficients, RHO)[0]
+    q = 0.5 * RHO * U**2
+    assert y[2] == pytest.approx(q * B**2 * 0.03 / (k_alpha * (1 - 0.25)), rel=1e-12)
+    with pytest.raises(AnalysisInputError, match="divergence"):
+        mean_response(modes, [1.01 * U_d], coefficients, RHO)
+
+
+def test_flutter_onset_is_an_error_naming_it():
+    wind = Turbulence(Iu=0.0, Iw=0.05, Lwx=20.0)
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.0, CL=0.0, CM=0.0, dCL=2 * np.pi, dCM=np.pi / 2)
+    modes = Modes.section(B=B, mass=MASS, inertia=INERTIA, omega_h=2 * np.pi * F_H, omega_alpha=2 * np.pi * F_A,
+                          derivatives=FlutterDerivatives.theodorsen())
+    with pytest.raises(FlutterlabError, match=r"flutter onset U_f = 7\d\.\d+ m/s"):
+        flutterlab.buffeting(modes, [30, 85], wind=wind, coefficients=coefficients, rho=RHO, damping=0.003)
+
+
+@pytest.fixture(scope="module")
+def bridge_inputs(tmp_path_factory):
+    coefficients = StaticCoefficients(B=B, D=4.0, CD=0.358825, CL=-0.2062, CM=0.1202, dCD=-1.167925, dCL=4.2284,
+                                      dCM=1.2247)
+    derivatives = FlutterDerivatives.from_csv(BB3, extrapolate="hold").extended_by(
+        FlutterDerivatives.quasi_steady(coefficients), ends="low_K")
+    data = json.loads(FULL_BRIDGE_MODES.read_text())
+    data["deck_nodes"] = [dict(n, x=-n["x"]) for n in data["deck_nodes"]][::-1]
+    for mode in data["modes"]:
+        for key in ("h", "p", "alpha"):
+            mode[key] = mode[key][::-1]
+    mirrored = tmp_path_factory.mktemp("mirror") / "mirrored_modes.json"
+    mirrored.write_text(json.dumps(data))
+    wind = Turbulence(Iu=0.1, Iw=0.05, Lux=200.0, Lwx=20.0, Cuy=10.0, Cwy=6.5, Cuz=10.0, Cwz=3.0)
+    return (Modes.from_json(FULL_BRIDGE_MODES, derivatives), Modes.from_json(mirrored, derivatives), wind,
+            coefficients)
+
+
+def test_mirrored_bridge_gives_mirrored_rms(bridge_inputs):
+    modes, mirrored, wind, coefficients = bridge_inputs
+    options = dict(wind=wind, coefficients=coefficients, admittance="davenport", rho=RHO, damping=0.003)
+    a = flutterlab.buffeting(modes, [20.0, 40.0], **options).rms.set_index(["U", "node"]).sort_index()
+    b = flutterlab.buffeting(mirrored, [20.0, 40.0], **options).rms.set_index(["U", "node"]).sort_index()
+    np.testing.assert_allclose(b["x"], -a["x"])
+    for dof in ("p", "h", "alpha"):
+        np.testing.assert_allclose(b[dof], a[dof], rtol=1e-6)
+
+
+def test_coherence_interpolation_and_result_api(bridge_inputs):
+    modes, _, wind, coefficients = bridge_inputs
+    load = ModalLoad(modes, coefficients, wind, (1e-6, 1.0))
+    ratio = np.geomspace(2e-6, 0.9, 37)
+    for interpolated, exact in zip(load.at(ratio), load.exact(ratio)):
+        np.testing.assert_allclose(interpolated, exact, rtol=0, atol=1e-6 * np.abs(exact).max())
+    result = flutterlab.buffeting(modes, np.linspace(15, 60, 10), wind=wind, coefficients=coefficients,
+                                  admittance="davenport", rho=RHO, damping=0.003)
+    assert list(result.rms.columns) == ["U", "node", "x", "p", "h", "alpha"]
+    assert len(result.rms) == 10 * 71
+    spectra = result.spectra(36)
+    assert set(spectra.columns) == {"U", "f_Hz", "S_p", "S_h", "S_alpha"}
+    # the spectra integrate to the RMS
+    at = spectra[spectra["U"] == 60.0]
+    f = at["f_Hz"].to_numpy()
+    variance = np.sum(0.5 * (at["S_h"].to_numpy()[1:] + at["S_h"].to_numpy()[:-1]) * np.diff(f)) + at["S_h"].iloc[0] * f[0]
+    rms = result.rms[(result.rms["U"] == 60.0) & (result.rms["node"] == 36)]["h"].iloc[0]
+    assert np.sqrt(variance) == pytest.approx(rms, rel=1e-10)
+    peak = result.peak()
+    g = peak.loc[peak["node"] == 36, "g_h"]
+    assert (g > 3.0).all() and (g < 4.5).all()
+    assert peak.attrs["duration"] == 600.0
