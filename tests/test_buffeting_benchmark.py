@@ -23,10 +23,11 @@ from shipped import BB3, DATA, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT
 CASES = json.loads((DATA / "benchmark" / "iabse_tg31_buffeting_cases.json").read_text())["steps"]
 PUBLISHED = pd.read_csv(DATA / "benchmark" / "iabse_tg31_buffeting_rms.csv", comment="#", dtype={"step": str})
 B = 31.0
-#: Published values flutterlab misses by more than the benchmark's scatter, with the bound it meets instead
-#: (unexplained so far; the lateral response at 15 m/s is quasi-static, where the extrapolation of the BB3 table
-#: beyond Ured 17 decides the aerodynamic stiffness and damping).
-KNOWN = {("2a", 15, 36, "p"): 0.20}
+#: Published values flutterlab misses by more than the benchmark's scatter: not passed by a wider bound but
+#: listed, and checked to be still missed (so that the list cannot go stale). Unexplained so far: the midspan
+#: lateral response at 15 m/s (+17.6 % against 15 %) is quasi-static, where the continuation of the BB3 table
+#: beyond its largest Ured (17) decides the aerodynamic stiffness and damping.
+KNOWN_MISSES = {("2a", 15, 36, "p")}
 
 
 def _case(step):
@@ -76,8 +77,10 @@ def test_published_rms_within_the_benchmark_scatter(step_result):
     table = pd.DataFrame(rows, columns=["U", "node", "dof", "published", "flutterlab", "difference", "tolerance"])
     print(f"\nstep {step}\n{table.to_string()}")
     assert len(table) > 0
-    allowed = [KNOWN.get((step, r.U, r.node, r.dof), r.tolerance) for r in table.itertuples()]
-    assert (table["difference"].abs() <= np.array(allowed)).all(), table
+    known = np.array([(step, r.U, r.node, r.dof) in KNOWN_MISSES for r in table.itertuples()])
+    within = table["difference"].abs() <= table["tolerance"]
+    assert within[~known].all(), table[~known & ~within]
+    assert not within[known].any(), f"now within the scatter, remove from KNOWN_MISSES:\n{table[known & within]}"
 
 
 def test_frequency_axis_converged(step_result):

@@ -41,8 +41,8 @@ from scipy.interpolate import CubicSpline
 from .. import _validate
 from ..errors import AnalysisInputError, ExtrapolationError, WindDataError
 from ..flutter import inputs
-from ..flutter.multimode import ModalProblem, _checked, _select, analysis_context
-from ..flutter.pk import _as_speeds, aeroelastic_matrices, in_wind
+from ..flutter.multimode import ModalProblem
+from ..flutter.pk import aeroelastic_matrices, as_speeds, in_wind
 from ..wind import StaticCoefficients, Turbulence, admittance_function
 from .result import BuffetingResult
 from .static import deck_arrays, divergence_speed, static_matrices
@@ -173,15 +173,9 @@ def buffeting(modes, U, wind=None, coefficients=None, admittance="unity", rho=No
         raise WindDataError(f"buffeting: coefficients= must be a flutterlab.StaticCoefficients, got "
                             f"{type(coefficients).__name__}")
     chi = admittance_function(admittance)
-    context = analysis_context(modes, rho, damping)
-    rho = _checked(inputs.air_density, context, "rho")
-    aero = inputs.aero_kind(aero)
-    modes = _select(modes, use)
-    omega = np.asarray(modes.omega, dtype=float)
-    xi = _checked(inputs.damping_ratios, context, "damping", len(omega))
-    terms = inputs.aero_terms_present(modes.aero_terms(aero), "the modes' structure")
-    B_ref = float(modes.B_ref)
-    speeds = _as_speeds(U)
+    run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)
+    modes, omega, xi, rho, aero, B_ref = run.modes, run.omega, run.xi, run.rho, run.aero, run.B_ref
+    speeds = as_speeds(U)
     U_d = divergence_speed(modes, coefficients, rho)
     if speeds[-1] >= U_d:
         raise AnalysisInputError(f"buffeting: U = {speeds[-1]:g} m/s is at or above the divergence speed "
@@ -197,7 +191,7 @@ def buffeting(modes, U, wind=None, coefficients=None, admittance="unity", rho=No
     f = _frequency_grid(speeds, f_base, pk_table, natural_f, int(n_peak))     # (N_U, N_f)
     Uc = speeds[:, None]
 
-    problem = ModalProblem(omega, modes.generalized_mass, xi, terms, B_ref, rho)
+    problem = ModalProblem.of(run)
     w = 2 * np.pi * f
     try:
         C_ae, K_ae = aeroelastic_matrices(problem, np.broadcast_to(Uc, f.shape).ravel(), w.ravel())
@@ -234,7 +228,7 @@ def buffeting(modes, U, wind=None, coefficients=None, admittance="unity", rho=No
     y0 = np.linalg.solve(K_s[None] - q[:, None, None] * K_st[None], (q[:, None] * F0[None])[..., None])[..., 0]
     return BuffetingResult(
         modes=modes, speeds=speeds, frequencies=f, modal_psd=S_y, mean_modal=y0, pk=pk_table,
-        inputs={**context, "rho": rho, "damping": xi, "admittance": admittance if isinstance(admittance, str)
+        inputs={**run.record, "rho": rho, "damping": xi, "admittance": admittance if isinstance(admittance, str)
                 else "callable", "f_max": f_max, "divergence_speed": U_d,
                 "critical": pk_table.attrs.get("critical")},
         keep_spectra=keep_spectra,

@@ -225,7 +225,7 @@ def _iterate(pk: _PKProblem, U, omega0, ref_vec, ref_lam, predicted, tol, max_it
     return lam, vec, iterations, status
 
 
-def _as_speeds(U) -> np.ndarray:
+def as_speeds(U) -> np.ndarray:
     try:
         speeds = np.asarray(U, dtype=float).ravel()
     except (TypeError, ValueError):
@@ -476,7 +476,7 @@ def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="co
     """
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
-    speeds = _as_speeds(U)
+    speeds = as_speeds(U)
     modes = select_modes(modes, use)
     omega = np.asarray(modes.omega, dtype=float)
     xi = inputs.damping_ratios(damping, len(omega))

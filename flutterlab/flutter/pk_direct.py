@@ -29,7 +29,7 @@ from ..errors import AnalysisInputError
 from ..fem.modal import modal
 from . import inputs
 from .direct import rayleigh_coefficients
-from .pk import PK_TOLERANCE, _as_speeds, _Branches, _MeasuredRange, _run
+from .pk import PK_TOLERANCE, as_speeds, _Branches, _MeasuredRange, _run
 
 #: Newton steps allowed per root and wind speed (each one sparse LU).
 DIRECT_ITERATIONS = 100
@@ -145,7 +145,7 @@ def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consi
     """
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
-    speeds = _as_speeds(U)
+    speeds = as_speeds(U)
     if not (isinstance(n_branches, (int, np.integer)) and n_branches >= 1):
         raise AnalysisInputError(f"in_wind_direct: n_branches must be a positive integer, got {n_branches!r}")
     asm = assemble(model)
