@@ -52,3 +52,26 @@ def test_comparison_sits_beside_the_published_values():
     assert row["zeta p-k"] == pytest.approx(table.set_index(["U", "mode"]).loc[(45.0, "T-1"), "damping_ratio"])
     assert row["zeta diff %"] == pytest.approx(100 * (row["zeta p-k"] / row["zeta benchmark"] - 1))
     assert np.isfinite(frame["zeta K sweep"]).all()
+
+
+def test_a_step_is_recognised_by_the_content_of_its_files(tmp_path):
+    """step_of: the shipped files (or a copy elsewhere) are their step; an edited copy, another pairing,
+    another rho or damping is no step."""
+    data = paper.iabse.DATA
+    section, bridge = data / "modes" / "section_model.json", data / "modes" / "full_bridge_modes.json"
+    storebaelt, bb3 = data / "derivatives" / "storebaelt_derivatives.csv", data / "derivatives" / "bb3_derivatives.csv"
+    rho, damping = paper.iabse.RHO, paper.iabse.DAMPING
+    assert paper.iabse.step_of(section, "theodorsen", rho, damping) == "11a"
+    assert paper.iabse.step_of(section, storebaelt, rho, damping) == "11c"
+    assert paper.iabse.step_of(bridge, bb3, rho, damping) == "2a"
+    assert paper.iabse.step_of(bridge, storebaelt, rho, damping) is None  # 2a is run with BB3
+    assert paper.iabse.step_of(bridge, bb3, 1.25, damping) is None
+    assert paper.iabse.step_of(bridge, bb3, rho, 0.005) is None
+    copy = tmp_path / "renamed.json"
+    copy.write_text(bridge.read_text())
+    assert paper.iabse.step_of(copy, bb3, rho, damping) == "2a"
+    copy.write_text(bridge.read_text().replace('"rho"', '"rho" ', 1))  # layout only
+    assert paper.iabse.step_of(copy, bb3, rho, damping) == "2a"
+    edited = tmp_path / "edited.csv"
+    edited.write_text(bb3.read_text().replace("\n", "\n", 1) + "99,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
+    assert paper.iabse.step_of(bridge, edited, rho, damping) is None

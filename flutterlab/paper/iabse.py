@@ -9,8 +9,10 @@ publishes in-wind frequencies, damping ratios and flutter speeds for
 * step ``"2a"``: the 12-mode full bridge (data/modes/full_bridge_modes.json) with the BB3 derivatives,
 
 all with air density 1.22 kg/m^3 and 0.3 % modal damping.  A notebook compares its results with
-these numbers only when :func:`is_benchmark_input` says its inputs are the benchmark's: the same
-frequencies, generalized masses, modal aerodynamic bases and derivatives, whatever the file names.
+these numbers only when :func:`step_of` says its input files are a step's, by their content
+(:func:`flutterlab.paper.is_shipped`, the one test of a shipped input), whatever their names.
+:func:`is_benchmark_input` asks the same of objects already built (their frequencies, masses,
+modal bases and derivatives), for a structure that comes from no file.
 """
 
 from __future__ import annotations
@@ -21,9 +23,15 @@ import pandas as pd
 from ..derivatives import FlutterDerivatives
 from ..errors import FlutterlabError
 from ..modes import Modes
-from .sources import BENCHMARK, DATA
+from .sources import BENCHMARK, DATA, is_shipped
 #: The benchmark's air density (kg/m^3) and modal damping ratio.
 RHO, DAMPING = 1.22, 0.003
+#: The shipped inputs of each step: the structure file and the derivatives (a file, or Theodorsen's).
+STEP_INPUTS = {
+    "11a": ("modes/section_model.json", "theodorsen"),
+    "11c": ("modes/section_model.json", "derivatives/storebaelt_derivatives.csv"),
+    "2a": ("modes/full_bridge_modes.json", "derivatives/bb3_derivatives.csv"),
+}
 STEPS = {
     "11a": "2-DOF flat plate (Theodorsen)",
     "11c": "3-DOF Storebaelt section (measured derivatives)",
@@ -70,6 +78,21 @@ def _same_derivatives(a, b) -> bool:
         return False
     K = np.geomspace(lo, hi, 64)
     return bool(np.allclose(a.evaluate(K), b.evaluate(K), rtol=1e-12, atol=1e-12))
+
+
+def step_of(structure_file, derivatives, rho, damping) -> str | None:
+    """The step whose inputs these are, or None: ``structure_file`` (a modes or section JSON file) and
+    ``derivatives`` (a CSV file, or ``"theodorsen"``) hold the data of the step's shipped files
+    (:func:`~flutterlab.paper.is_shipped`: by content, comments and layout aside), and ``rho`` and
+    ``damping`` are the benchmark's.  Step 11a is the section model's vertical and torsional DOFs."""
+    if not (np.isclose(float(rho), RHO, rtol=1e-12) and np.allclose(damping, DAMPING, rtol=1e-12)):
+        return None
+    for step, (structure, shipped_derivatives) in STEP_INPUTS.items():
+        same_derivatives = (str(derivatives).lower() == "theodorsen" if shipped_derivatives == "theodorsen"
+                            else str(derivatives).lower() != "theodorsen" and is_shipped(derivatives, shipped_derivatives))
+        if same_derivatives and is_shipped(structure_file, structure):
+            return step
+    return None
 
 
 def is_benchmark_input(modes, step, rho, damping) -> bool:
