@@ -37,10 +37,11 @@ window.addEventListener("load", function () {
   var ready = (window.MathJax && MathJax.startup && MathJax.startup.promise) || Promise.resolve();
   ready.then(function () {
     var wide = [];
-    document.querySelectorAll("pre, div.highlight, div.output, div.cell_output, table, mjx-container, .math, "
+    document.querySelectorAll("pre, div.highlight, div.output, div.cell_output, table, mjx-container[display='true'], div.math, "
                               + "div.pst-scrollable-table-container, div.table-wrapper").forEach(function (el) {
       var style = getComputedStyle(el);
-      if (el.offsetParent !== null && el.scrollWidth > el.clientWidth + 2
+      // inline boxes (inline math) have no width of their own: only boxes that can scroll count
+      if (el.offsetParent !== null && el.clientWidth > 0 && el.scrollWidth > el.clientWidth + 2
           && (style.overflowX === "auto" || style.overflowX === "scroll")) {
         wide.push(el.tagName.toLowerCase() + ": " + (el.textContent || "").trim().replace(/\\s+/g, " ").slice(0, 70));
       }
@@ -91,12 +92,16 @@ def errors_in(dom: str) -> list[str]:
 def overflowing(page: Path, profile: Path) -> list[str]:
     """The elements of ``page`` wider than their box at 1280 px (a copy of the page with a measuring script)."""
     probe = page.with_name(f".overflow-probe-{page.name}")
-    probe.write_text(page.read_text(encoding="utf-8").replace("</body>", OVERFLOW_SCRIPT + "</body>"), encoding="utf-8")
+    text = page.read_text(encoding="utf-8")
+    if "</body>" not in text:  # a redirect, nothing to lay out
+        return []
+    head, tail = text.rsplit("</body>", 1)
+    probe.write_text(head + OVERFLOW_SCRIPT + "</body>" + tail, encoding="utf-8")
     try:
         dom = _run([f"--window-size={WIDTH},900", "--dump-dom", probe.resolve().as_uri()], profile)
     finally:
         probe.unlink()
-    found = re.search(r'<pre id="flutterlab-overflow">(.*?)</pre>', dom, re.S)
+    found = re.search(r'<pre id="flutterlab-overflow"[^>]*>(.*?)</pre>', dom, re.S)  # the theme adds attributes
     if not found:
         return ["the overflow probe did not run within the time budget"]
     return [f"wider than the page at {WIDTH} px: {item}" for item in json.loads(html.unescape(found.group(1)))]
