@@ -4,6 +4,8 @@
 
     flutterlab flutter --modes MODES.json --derivatives FD.csv [--use V-S-1,T-S-1] [--rho 1.22] [--damping 0.003] [--out DIR]
     flutterlab flutter --model MODEL.json [--derivatives FD.csv] [--rho] [--damping] [--out DIR]
+    flutterlab buffeting --modes MODES.json --derivatives FD.csv --wind WIND.json [--coefficients C.csv] -U 15 30 45
+                       [--nodes 26,36] [--U-ref 45 --factor 1.2 --thresholds 0,0.005] [--out DIR]
     flutterlab report  --modes MODES.json --derivatives FD.csv -o report.html
     flutterlab check   FD.csv | MODES.json | SECTION.json | MODEL.json ...
 
@@ -21,8 +23,11 @@ import warnings
 from ..errors import FlutterlabError, FlutterlabWarning
 from .. import __version__
 from ..defaults import AIR_DENSITY
+from ..buffeting import buffeting, design_summary
 from .html_report import write_report
-from .workflow import analyse, check_file, describe_inputs, describe_result, read_inputs, write_outputs
+from .workflow import (CONTINUATIONS, analyse, buffeting_inputs, check_file, describe_buffeting, describe_inputs,
+                       describe_result, parse_damping, parse_speeds, parse_use, read_inputs, read_wind_inputs,
+                       write_buffeting_outputs, write_outputs)
 
 EXIT_BAD_INPUT = 1
 
@@ -52,13 +57,50 @@ def _structure_arguments(parser):
                              "(default 41) from KMIN to KMAX (default: the derivative table's range)")
 
 
-def _derivative_arguments(parser):
+def _derivative_arguments(parser, extrapolate="raise"):
     parser.add_argument("--missing", choices=("error", "zero"), default="error",
                         help="derivative columns absent from the table: refuse the table (error, the default) "
                              "or take them as zero (zero: e.g. a table of the 8 usual H1-H4, A1-A4)")
-    parser.add_argument("--extrapolate", choices=("raise", "hold", "linear"), default="raise",
-                        help="beyond the table's measured K: refuse (raise, the default), hold the end values "
-                             "(hold) or continue the end slopes (linear)")
+    parser.add_argument("--extrapolate", choices=("raise", "hold", "linear"), default=extrapolate,
+                        help=f"beyond the table's measured K: refuse (raise), hold the end values "
+                             f"(hold) or continue the end slopes (linear); default {extrapolate}")
+
+
+def _buffeting_arguments(parser):
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--modes", metavar="FILE.json", help="modes sampled at deck nodes (data/modes/README.md)")
+    group.add_argument("--section", metavar="FILE.json", help="a section model (data/modes/section_model.json)")
+    parser.add_argument("--derivatives", metavar="FILE.csv", required=True, help="flutter-derivative table")
+    parser.add_argument("--wind", metavar="WIND.json", required=True,
+                        help="turbulence, static coefficients (or a coefficient table) and admittance "
+                             "(data/README.md, 'Wind JSON')")
+    parser.add_argument("--coefficients", metavar="FILE.csv",
+                        help="a table of CD, CL, CM against incidence (data/README.md); replaces the wind file's")
+    parser.add_argument("--incidence", type=float, default=0.0, metavar="DEG",
+                        help="mean incidence of --coefficients, degrees (default 0)")
+    parser.add_argument("-U", "--speeds", nargs="+", required=True, metavar="U",
+                        help="mean wind speeds (m/s), below the flutter onset")
+    parser.add_argument("--nodes", nargs="+", metavar="NODE",
+                        help="deck nodes whose RMS to print, by their id in the modes file (default: midspan)")
+    parser.add_argument("--admittance", choices=("unity", "davenport", "sears"),
+                        help="aerodynamic admittance on the force amplitude (default: the wind file's, else unity)")
+    parser.add_argument("--continuation", choices=CONTINUATIONS, default="quasi-steady",
+                        help="beyond the table's largest reduced velocity: the quasi-steady derivatives of the "
+                             "static coefficients (default) or the --extrapolate rule (none)")
+    parser.add_argument("--use", metavar="LABELS", help="modes to combine (default: all)")
+    parser.add_argument("--rho", type=float, metavar="KG_M3",
+                        help=f"air density (default: the file's 'rho', else {AIR_DENSITY:g})")
+    parser.add_argument("--damping", metavar="RATIO",
+                        help="modal damping ratio, or one per mode comma-separated (default: the file's, else 0)")
+    parser.add_argument("--U-ref", dest="U_ref", type=float, metavar="M_S",
+                        help="reference wind speed of the design summary: flutter margin U_f / U_ref and the "
+                             "speeds where each branch's damping crosses --thresholds")
+    parser.add_argument("--factor", type=float, default=1.0, help="required U_f / U_ref (default 1)")
+    parser.add_argument("--thresholds", default="0,0.005", metavar="RATIOS",
+                        help="damping ratios of the design summary, comma-separated (default 0,0.005: 0 and 0.5 %%)")
+    parser.add_argument("--out", metavar="DIR", help="write rms.csv, mean.csv, rms.png and spectra.png here")
+    _derivative_arguments(parser, extrapolate="hold")
+    parser.add_argument("--strict", action="store_true", help="treat the plausibility warnings as errors")
 
 
 EXAMPLES = """examples:
@@ -68,6 +110,7 @@ EXAMPLES = """examples:
   flutterlab flutter --model data/models/cantilever_airfoil.json --damping 0.005
   flutterlab check data/derivatives/bb3_derivatives.csv data/modes/full_bridge_modes.json
   flutterlab report --modes data/modes/full_bridge_modes.json --derivatives data/derivatives/bb3_derivatives.csv -o report.html
+  flutterlab buffeting --modes data/modes/full_bridge_modes.json --derivatives data/derivatives/bb3_derivatives.csv --wind data/wind/iabse_tg31_2a_wind.json -U 15 30 45 60 --U-ref 45 --factor 1.2
 """
 
 
@@ -89,6 +132,12 @@ def build_parser() -> argparse.ArgumentParser:
     flutter.add_argument("--out", metavar="DIR",
                          help="write branches.csv, onsets.csv, participation.csv and v-g.png here")
     flutter.set_defaults(run=run_flutter)
+
+    buffeting = command("buffeting", "buffeting response below flutter: print the RMS at deck nodes",
+                        "flutterlab buffeting --modes data/modes/full_bridge_modes.json --derivatives "
+                        "data/derivatives/bb3_derivatives.csv --wind data/wind/iabse_tg31_2a_wind.json -U 15 30 45 60")
+    _buffeting_arguments(buffeting)
+    buffeting.set_defaults(run=run_buffeting)
 
     report = command("report", "a self-contained HTML flutter report (executes a notebook)",
                      "flutterlab report --modes data/modes/full_bridge_modes.json "
@@ -124,6 +173,33 @@ def run_flutter(args) -> int:
     print("\n".join(describe_result(result)))
     if args.out:
         for path in write_outputs(result, args.out):
+            print(f"wrote {path}")
+    return 0
+
+
+def run_buffeting(args) -> int:
+    inputs = read_inputs(modes_file=args.modes, section_file=args.section, derivatives_file=args.derivatives,
+                         missing=args.missing, extrapolate=args.extrapolate)
+    wind = read_wind_inputs(args.wind, args.coefficients, args.incidence, B=inputs.modes.B_ref)
+    modes = buffeting_inputs(inputs, wind, args.continuation)
+    use, damping = parse_use(args.use), parse_damping(args.damping)
+    result = buffeting(modes, parse_speeds(args.speeds), wind=wind.turbulence, coefficients=wind.coefficients,
+                       admittance=args.admittance or wind.admittance, rho=args.rho, damping=damping, use=use)
+    print("\n".join(describe_inputs(inputs)))
+    if args.continuation == "quasi-steady":
+        print("beyond the table's largest reduced velocity: the quasi-steady derivatives of the static coefficients")
+    print("\n".join(describe_buffeting(result, wind, args.nodes)))
+    if args.U_ref is not None:
+        try:
+            thresholds = [float(t) for t in args.thresholds.split(",") if t.strip()]
+        except ValueError:
+            raise ValueError(f"--thresholds {args.thresholds!r}: give damping ratios, comma-separated") from None
+        summary = design_summary(modes, args.U_ref, factor=args.factor, thresholds=thresholds, use=use,
+                                 rho=args.rho, damping=damping)
+        print("design summary:")
+        print("\n".join("  " + line for line in summary.lines()))
+    if args.out:
+        for path in write_buffeting_outputs(result, args.out, args.nodes):
             print(f"wrote {path}")
     return 0
 

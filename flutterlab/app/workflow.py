@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import AnalysisInputError, FlutterlabError
+from .. import _validate
+from ..errors import AnalysisInputError, FlutterlabError, WindDataError
 from ..conventions import DERIVATIVE_NAMES
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..derivatives import FlutterDerivatives
@@ -27,6 +28,7 @@ from ..flutter.direct import direct
 from ..flutter.multimode import multimode
 from ..flutter.result import limiting_branch
 from ..modes import Modes
+from ..wind import StaticCoefficients, Wind, read_wind
 
 #: Air density and damping ratio of a direct analysis when the caller gives none.
 MODEL_DEFAULTS = {"rho": AIR_DENSITY, "damping": DAMPING_RATIO}
@@ -390,3 +392,132 @@ def _check_model(path) -> list[str]:
         lines.append(f"  the {len(modes)} lowest natural modes:")
         lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
     return lines
+
+
+# --- buffeting (issue 21): a wind file, the response at chosen nodes, the design summary ------------------
+
+#: Units of the buffeting tables' columns (rms.csv, mean.csv), in their headers.
+BUFFETING_UNITS = {"U": "U (m/s)", "node": "node", "x": "x (m)", "p": "p (m)", "h": "h (m)", "alpha": "alpha (rad)"}
+
+
+def read_wind_inputs(wind_file, coefficients_file=None, incidence=0.0, B=None):
+    """The wind of a buffeting run: ``wind_file`` (:func:`flutterlab.wind.read_wind`) and, when given,
+    the coefficient table ``coefficients_file`` at ``incidence`` (degrees), which replaces the wind
+    file's coefficients (its B defaults to ``B``, the deck width of the structure, when the table does
+    not give it)."""
+    if not wind_file:
+        raise WindDataError("buffeting needs a wind file (--wind wind.json: turbulence, see data/README.md)")
+    wind = read_wind(wind_file)
+    if coefficients_file:
+        try:
+            coefficients = StaticCoefficients.from_csv(coefficients_file, incidence=incidence)
+        except WindDataError as error:
+            if B is None or "no deck width B" not in str(error):
+                raise
+            coefficients = StaticCoefficients.from_csv(coefficients_file, incidence=incidence, B=B)
+        wind = Wind(wind.turbulence, coefficients, wind.admittance, wind.path)
+    if wind.coefficients is None:
+        raise WindDataError(f"{wind.path}: no 'coefficients', and no --coefficients table given: the buffeting "
+                            "and mean loads need the static coefficients")
+    return wind
+
+
+def buffeting_inputs(inputs: Inputs, wind, continuation="quasi-steady") -> object:
+    """The modes of ``inputs`` with the derivatives a buffeting run needs at every frequency.
+
+    ``continuation="quasi-steady"``: beyond the table's largest reduced velocity (K below its range)
+    every measured column continues as the quasi-steady derivatives of the wind's static coefficients
+    (:meth:`FlutterDerivatives.extended_by`), the benchmark's practice; ``"none"``: the table's own
+    extrapolation rule (``--extrapolate``)."""
+    if inputs.kind == "model":
+        raise AnalysisInputError("flutterlab buffeting runs on modes (--modes) or a section model (--section), "
+                                 "not on a finite-element model")
+    _validate.choice(continuation, CONTINUATIONS, "continuation", AnalysisInputError, "buffeting")
+    derivatives = inputs.derivatives
+    if continuation == "quasi-steady" and not derivatives.is_analytic:
+        derivatives = derivatives.extended_by(FlutterDerivatives.quasi_steady(wind.coefficients), ends="low_K")
+    return inputs.modes.with_derivatives(derivatives)
+
+
+#: How the derivative table continues beyond its largest reduced velocity in a buffeting run.
+CONTINUATIONS = ("quasi-steady", "none")
+
+
+def parse_speeds(values) -> np.ndarray:
+    """Wind speeds (m/s) from the command line: positive numbers."""
+    speeds = np.asarray([float(v) for v in values], dtype=float)
+    if speeds.size == 0 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise AnalysisInputError(f"-U {' '.join(map(str, values))}: give positive wind speeds in m/s")
+    return speeds
+
+
+def nodes_shown(result, nodes=None) -> list:
+    """The deck nodes to print: those asked for (checked), else the one nearest midspan."""
+    if not nodes:
+        return [result.nodes[result._station(None)]]
+    known = {str(n): n for n in result.nodes}
+    chosen = []
+    for item in nodes:
+        for text in str(item).split(","):
+            text = text.strip()
+            if not text:
+                continue
+            if text not in known:
+                raise AnalysisInputError(f"--nodes: no deck node {text!r}; the deck nodes are "
+                                         f"{', '.join(list(known)[:8])}{' ...' if len(known) > 8 else ''}")
+            chosen.append(known[text])
+    return chosen
+
+
+def describe_buffeting(result, wind, nodes=None) -> list[str]:
+    """Plain lines: the wind, the RMS (and mean) response at the chosen nodes per speed, the convergence."""
+    t = wind.turbulence
+    c = wind.coefficients
+    lines = [f"wind {wind.path}: Iu = {t.Iu:g}, Iw = {t.Iw:g}, Lux = {t.Lux:g} m, Lwx = {t.Lwx:g} m, {t.spectrum} "
+             f"spectra, admittance {result.inputs['admittance']}",
+             f"static coefficients ({c.source or 'wind file'}): B = {c.B:g} m, D = {c.D:g} m, CD = {c.CD:.4g}, "
+             f"CL = {c.CL:.4g}, CM = {c.CM:.4g}, dCD = {c.dCD:.4g}, dCL = {c.dCL:.4g}, dCM = {c.dCM:.4g} per rad",
+             f"air density rho = {_value(result.inputs['rho'])} kg/m^3 ({result.inputs.get('rho_source', '-')}), "
+             f"damping ratio = {_value(_one_if_equal(result.inputs['damping']))} "
+             f"({result.inputs.get('damping_source', '-')})"]
+    critical = result.inputs.get("critical")
+    if critical is not None:
+        lines.append(f"p-k flutter onset U_f = {critical.U:.4f} m/s ({critical.mode}); divergence speed "
+                     f"U_d = {result.inputs['divergence_speed']:.4g} m/s")
+    for node in nodes_shown(result, nodes):
+        rows = result.rms[result.rms["node"] == node]
+        lines.append(f"RMS buffeting response at node {node} (x = {rows['x'].iloc[0]:g} m):")
+        lines.append(f"  {'U (m/s)':>8}  {'p (m)':>10}  {'h (m)':>10}  {'alpha (rad)':>12}  {'alpha B/2 (m)':>13}")
+        for row in rows.itertuples():
+            lines.append(f"  {row.U:8.4g}  {row.p:10.4g}  {row.h:10.4g}  {row.alpha:12.4g}  "
+                         f"{row.alpha * c.B / 2:13.4g}")
+    lines.append(f"frequency axis: {result.frequencies.shape[1]} frequencies per speed; the largest change of an "
+                 f"RMS when every other one is dropped: {100 * result.convergence:.2g} %")
+    return lines
+
+
+def _one_if_equal(values):
+    values = np.atleast_1d(np.asarray(values, dtype=float))
+    return float(values[0]) if np.all(values == values[0]) else values.tolist()
+
+
+def write_buffeting_outputs(result, directory, nodes=None) -> list[Path]:
+    """``rms.csv``, ``mean.csv`` (headers with units, :data:`BUFFETING_UNITS`), ``rms.png`` (RMS against
+    U and along the deck) and ``spectra.png`` (the response PSD at the first chosen node) in ``directory``."""
+    import matplotlib.pyplot as plt
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, table in (("rms", result.rms), ("mean", result.mean)):
+        path = directory / f"{name}.csv"
+        table.rename(columns=BUFFETING_UNITS).to_csv(path, index=False, float_format="%.10g")
+        written.append(path)
+    node = nodes_shown(result, nodes)[0]
+    for name, figure in (("rms", result.plot(node)), ("spectra", result.plot_spectra(node))):
+        path = directory / f"{name}.png"
+        figure.savefig(path, dpi=110)
+        plt.close(figure)
+        written.append(path)
+    return written
+

@@ -1,14 +1,16 @@
 """Buffeting response below flutter: the frequency-domain multimode analysis with the self-excited
 forces of all 18 derivatives (:mod:`.analysis`), the mean-wind static response and divergence
-(:mod:`.static`), peak factors (:mod:`.peak`) and the result (:mod:`.result`)."""
+(:mod:`.static`), peak factors (:mod:`.peak`), the result (:mod:`.result`) and the design summary
+(:mod:`.design`: flutter margin, damping thresholds)."""
 
 from .analysis import buffeting
+from .design import DesignSummary, design_summary
 from .peak import davenport_peak_factor
 from .result import BuffetingResult
 from .static import divergence_speed, mean_response, section_divergence_speed
 
 __all__ = ["buffeting", "BuffetingResult", "mean_response", "divergence_speed", "section_divergence_speed",
-           "davenport_peak_factor"]
+           "davenport_peak_factor", "design_summary", "DesignSummary"]
 
 
 import sys as _sys

@@ -128,6 +128,40 @@ class BuffetingResult:
         axes[1, 0].legend(fontsize="small")
         return fig
 
+    def in_wind_peaks(self) -> pd.DataFrame:
+        """The p-k in-wind roots at the analysed speeds (converged, damped): U, branch, mode, f_Hz,
+        damping_ratio -- where the response spectra peak."""
+        table = self.pk[np.isin(self.pk["U"], self.speeds) & self.pk["converged"]]
+        table = table[table["damping_ratio"] > 0]
+        return table[["U", "branch", "mode", "f_Hz", "damping_ratio"]].reset_index(drop=True)
+
+    def plot_spectra(self, node=None, peaks=True):
+        """The one-sided response PSD of p, h, alpha at ``node`` (default midspan), one line per speed;
+        ``peaks``: a dot on each curve at every p-k in-wind frequency (:meth:`in_wind_peaks`)."""
+        import matplotlib.pyplot as plt
+
+        spectra = self.spectra(node)
+        marks = self.in_wind_peaks() if peaks else None
+        fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), constrained_layout=True)
+        units = {"p": "m^2/Hz", "h": "m^2/Hz", "alpha": "rad^2/Hz"}
+        where = f"node {self.nodes[self._station(node)]}"
+        for axis, dof in zip(axes, DOFS):
+            for U, rows in spectra.groupby("U"):
+                f, S = rows["f_Hz"].to_numpy(), rows[f"S_{dof}"].to_numpy()
+                line, = axis.loglog(f, S, lw=1, label=f"{U:g} m/s")
+                if marks is not None:
+                    f_k = marks.loc[marks["U"] == U, "f_Hz"].to_numpy()
+                    axis.plot(f_k, np.interp(f_k, f, S), "o", ms=3, color=line.get_color())
+            positive = spectra[f"S_{dof}"][spectra[f"S_{dof}"] > 0]
+            if len(positive):
+                axis.set_ylim(positive.max() * 1e-8, positive.max() * 3)
+            axis.set(xlabel="f (Hz)", ylabel=f"S_{dof} ({units[dof]})", title=f"{dof}, {where}",
+                     xlim=(1e-3 * spectra["f_Hz"].max(), spectra["f_Hz"].max()))
+        axes[0].legend(fontsize="small")
+        if peaks:
+            fig.suptitle("response spectra; dots: the p-k in-wind frequencies", fontsize="medium")
+        return fig
+
     def __repr__(self):
         return (f"BuffetingResult({len(self.speeds)} speeds {self.speeds.min():g}..{self.speeds.max():g} m/s, "
                 f"{len(self.nodes)} nodes, {self.frequencies.shape[1]} frequencies per speed, "

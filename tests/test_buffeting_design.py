@@ -1,0 +1,64 @@
+"""The design summary (flutterlab.buffeting.design_summary) against the analyses it summarizes.
+
+* the flutter margin's U_f is the K sweep's flutter speed (multimode), a different solver of the same problem;
+* a threshold crossing interpolated on the p-k grid is where an independent p-k run, on a finer grid ending at
+  that speed, finds the branch's damping ratio at the threshold;
+* the flat plate's 0 % crossing is its published flutter onset (IABSE TG3.1 step 11a, 77.45 m/s, to 0.5 %).
+"""
+
+import numpy as np
+import pytest
+
+from flutterlab import FlutterDerivatives, Modes, in_wind, multimode
+from flutterlab.buffeting import design_summary
+from flutterlab.errors import AnalysisInputError
+
+from shipped import SECTION_MODEL
+
+
+@pytest.fixture(scope="module")
+def flat_plate():
+    return Modes.section_from_json(SECTION_MODEL, FlutterDerivatives.theodorsen()).select(["V-1", "T-1"])
+
+
+@pytest.fixture(scope="module")
+def summary(flat_plate):
+    return design_summary(flat_plate, 50.0, factor=1.2, thresholds=(0.0, 0.005, 0.02))
+
+
+def test_margin_is_the_k_sweep_flutter_speed_over_the_reference(flat_plate, summary):
+    U_f = multimode(flat_plate).critical.U
+    assert summary.U_f == pytest.approx(U_f, rel=1e-6)
+    assert summary.margin == pytest.approx(U_f / 50.0, rel=1e-6) and summary.met
+    assert summary.flutter_mode == "T-1"
+    assert summary.U_f == pytest.approx(77.45, rel=5e-3)      # the benchmark's published flat-plate onset
+    assert not design_summary(flat_plate, 50.0, factor=1.6).met
+    zero = summary.crossings[summary.crossings["threshold"] == 0.0]
+    assert list(zero["mode"]) == ["T-1"] and zero["U"].iloc[0] == pytest.approx(summary.U_f, rel=1e-9)
+
+
+def test_each_crossing_is_where_the_p_k_damping_is_at_the_threshold(flat_plate, summary):
+    crossings = summary.crossings[summary.crossings["threshold"] > 0]
+    # torsion: rises above 0.5 % and 2 % at low speed, falls below them before flutter; heave rises early
+    assert {(r.mode, r.threshold, r.direction) for r in crossings.itertuples()} >= {
+        ("T-1", 0.005, "falls below"), ("T-1", 0.02, "falls below"), ("T-1", 0.02, "rises above")}
+    for row in crossings.itertuples():
+        if row.U < 3 * summary.resolution:
+            continue  # below the second grid speed: nothing to continue the branches from
+        table = in_wind(flat_plate, np.linspace(row.U / 200, row.U, 200), rho=1.22, damping=0.003)
+        at = table[(table["branch"] == row.branch) & np.isclose(table["U"], row.U)]
+        assert at["damping_ratio"].iloc[0] == pytest.approx(row.threshold, abs=3e-4), row
+    assert summary.resolution == pytest.approx(summary.U_max / 120)
+
+
+def test_the_summary_refuses_what_is_not_a_design_input(flat_plate):
+    with pytest.raises(AnalysisInputError, match="U_ref"):
+        design_summary(flat_plate, -50.0)
+    with pytest.raises(AnalysisInputError, match="damping ratios"):
+        design_summary(flat_plate, 50.0, thresholds=[0, 5])
+
+
+def test_lines_say_the_margin_and_every_crossing(summary):
+    text = "\n".join(summary.lines())
+    assert f"U_f / U_ref = {summary.U_f:.4g} / 50 = {summary.margin:.3f}" in text and "met" in text
+    assert text.count(" at U = ") == len(summary.crossings)

@@ -1,0 +1,124 @@
+"""``flutterlab buffeting``: what it prints and writes is the library's analysis of the same files, and bad input
+ends in a message naming the file and key (the analysis itself is tested against references in test_buffeting_*)."""
+
+import json
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import flutterlab
+from flutterlab import FlutterDerivatives, Modes
+from flutterlab.app.command import main
+from flutterlab.buffeting import design_summary
+from flutterlab.wind import read_wind
+
+from shipped import BB3, DATA, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT
+
+WIND_2A = DATA / "wind" / "iabse_tg31_2a_wind.json"
+WIND_11C = DATA / "wind" / "iabse_tg31_11c_wind.json"
+
+
+def run(argv, capsys):
+    status = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def _library(modes_path, table, wind_path, speeds, reader=Modes.from_json, **options):
+    wind = read_wind(wind_path)
+    fd = FlutterDerivatives.from_csv(table, extrapolate="hold").extended_by(
+        FlutterDerivatives.quasi_steady(wind.coefficients), ends="low_K")
+    modes = reader(modes_path, fd)
+    return modes, flutterlab.buffeting(modes, speeds, wind=wind.turbulence, coefficients=wind.coefficients,
+                                       admittance=wind.admittance, **options)
+
+
+def _printed(out, node):
+    """The rows of the printed table of ``node``: U, p, h, alpha."""
+    block = out.split(f"RMS buffeting response at node {node} ")[1].splitlines()[2:]
+    rows = []
+    for line in block:
+        cells = line.split()
+        if len(cells) != 5 or not re.match(r"^[0-9.]+$", cells[0]):
+            break
+        rows.append([float(c) for c in cells[:4]])
+    return np.array(rows)
+
+
+def test_full_bridge_prints_the_rms_at_the_chosen_nodes_and_writes_tables_and_plots(tmp_path, capsys):
+    status, out, err = run(["buffeting", "--modes", FULL_BRIDGE_MODES, "--derivatives", BB3, "--wind", WIND_2A,
+                            "-U", 15, 30, 45, "--nodes", "26,36", "--out", tmp_path], capsys)
+    assert status == 0, err
+    _, expected = _library(FULL_BRIDGE_MODES, BB3, WIND_2A, [15, 30, 45])
+    for node in (26, 36):
+        printed = _printed(out, node)
+        ours = expected.rms[expected.rms["node"] == node][["U", "p", "h", "alpha"]].to_numpy()
+        assert printed.shape == (3, 4)
+        np.testing.assert_allclose(printed, ours, rtol=6e-4)   # four significant digits printed
+    assert "quasi-steady derivatives" in out and "admittance davenport" in out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mean.csv", "rms.csv", "rms.png", "spectra.png"]
+    table = pd.read_csv(tmp_path / "rms.csv")
+    assert list(table.columns) == ["U (m/s)", "node", "x (m)", "p (m)", "h (m)", "alpha (rad)"]
+    np.testing.assert_allclose(table["h (m)"], expected.rms["h"], rtol=1e-9)
+    assert (tmp_path / "spectra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_midspan_by_default_and_a_coefficient_table_replaces_the_wind_files(tmp_path, capsys):
+    status, out, err = run(["buffeting", "--modes", FULL_BRIDGE_MODES, "--derivatives", BB3, "--wind", WIND_2A,
+                            "-U", 30], capsys)
+    assert status == 0, err
+    assert "at node 36 (x = 0 m)" in out and "node 26" not in out
+    # a table linear in incidence through the benchmark's values at 0 deg: the same run
+    c = read_wind(WIND_2A).coefficients
+    table = tmp_path / "bb3.csv"
+    rows = [f"{a},{c.CD + c.dCD * np.radians(a):.15g},{c.CL + c.dCL * np.radians(a):.15g},{c.CM + c.dCM * np.radians(a):.15g}"
+            for a in (-2, -1, 0, 1, 2)]
+    table.write_text("# D = 4\nincidence,CD,CL,CM\n" + "\n".join(rows) + "\n")
+    status, out_table, err = run(["buffeting", "--modes", FULL_BRIDGE_MODES, "--derivatives", BB3, "--wind", WIND_2A,
+                                  "--coefficients", table, "-U", 30], capsys)
+    assert status == 0, err
+    assert "bb3.csv at 0 deg" in out_table and "B = 31 m" in out_table  # B from the modes, D from the table
+    np.testing.assert_allclose(_printed(out_table, 36), _printed(out, 36), rtol=1e-3)
+
+
+def test_section_with_the_design_summary(capsys):
+    status, out, err = run(["buffeting", "--section", SECTION_MODEL, "--derivatives", STOREBAELT, "--wind", WIND_11C,
+                            "-U", 15, 45, "--U-ref", 50, "--factor", 1.5, "--thresholds", "0,0.005"], capsys)
+    assert status == 0, err
+    modes, expected = _library(SECTION_MODEL, STOREBAELT, WIND_11C, [15, 45], reader=Modes.section_from_json)
+    np.testing.assert_allclose(_printed(out, 0), expected.rms[["U", "p", "h", "alpha"]].to_numpy(), rtol=6e-4)
+    summary = design_summary(modes, 50.0, factor=1.5)
+    assert f"U_f / U_ref = {summary.U_f:.4g} / 50 = {summary.margin:.3f}" in out
+    assert ("NOT MET" in out) == (not summary.met)
+    for row in summary.crossings.itertuples():
+        assert f"{row.direction} {100 * row.threshold:g} % at U = {row.U:.2f} m/s" in out
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"-U": ["15", "90"]}, ["flutter onset U_f = 72.19 m/s"]),
+    ({"-U": ["-3"]}, ["positive wind speeds"]),
+    ({"--nodes": ["7"]}, ["no deck node '7'"]),
+    ({"--wind": "BROKEN"}, ["broken.json", "turbulence", "unknown key 'Iv'"]),
+    ({"--wind": "BARE"}, ["bare.json", "no 'coefficients'"]),
+    ({"--coefficients": "MISSING"}, ["missing.csv", "no such file"]),
+    ({"--thresholds": "0,half"}, ["--thresholds"]),
+])
+def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
+    broken = tmp_path / "broken.json"
+    broken.write_text(json.dumps({"turbulence": {"Iu": 0.1, "Iv": 0.05}}))
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps({"turbulence": {"Iu": 0.1, "Iw": 0.05, "Lux": 200, "Lwx": 20}}))
+    files = {"BROKEN": broken, "BARE": bare, "MISSING": tmp_path / "missing.csv"}
+    options = {"--section": SECTION_MODEL, "--derivatives": STOREBAELT, "--wind": WIND_11C, "-U": ["15"],
+               "--U-ref": "40"}
+    options.update(change)
+    argv = ["buffeting"]
+    for key, value in options.items():
+        argv += [key] + ([files.get(v, v) for v in value] if isinstance(value, list) else [files.get(value, value)])
+    status, out, err = run(argv, capsys)
+    assert status == 1, out
+    assert "Traceback" not in err
+    for word in words:
+        assert word in err, err
