@@ -20,6 +20,7 @@ parts:
       - file: executed/05_full_bridge_iabse
       - file: executed/06_in_wind_iabse
       - file: executed/07_sensitivity
+      - file: executed/08_buffeting
       - file: executed/99_summary
   - caption: Using it
     chapters:

@@ -16,18 +16,16 @@ import pandas as pd
 import pytest
 
 import flutterlab
-from flutterlab import FlutterDerivatives, Modes, StaticCoefficients, Turbulence
+from flutterlab import FlutterDerivatives, Modes, StaticCoefficients, Turbulence, paper
 
 from shipped import BB3, DATA, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT
 
 CASES = json.loads((DATA / "benchmark" / "iabse_tg31_buffeting_cases.json").read_text())["steps"]
 PUBLISHED = pd.read_csv(DATA / "benchmark" / "iabse_tg31_buffeting_rms.csv", comment="#", dtype={"step": str})
 B = 31.0
-#: Published values flutterlab misses by more than the benchmark's scatter: not passed by a wider bound but
-#: listed, and checked to be still missed (so that the list cannot go stale). Unexplained so far: the midspan
-#: lateral response at 15 m/s (+17.6 % against 15 %) is quasi-static, where the continuation of the BB3 table
-#: beyond its largest Ured (17) decides the aerodynamic stiffness and damping.
-KNOWN_MISSES = {("2a", 15, 36, "p")}
+#: Published values flutterlab misses by more than the benchmark's scatter, with the reason: the paper layer's
+#: list (notebook 08 and data/paper/coverage.csv show them apart), checked here to be still missed.
+KNOWN_MISSES = paper.iabse.BUFFETING_KNOWN_MISSES
 
 
 def _case(step):

@@ -74,6 +74,13 @@ CASES = {
         "07_sensitivity", {"derivatives_file": DATA / "quasi_steady_bluff_k.csv", "alternative_derivatives_file": "",
                            "three_span_file": "", "mc_samples": 20, "coefficient_of_variation": 0.01},
         ["sensitivity_elasticities.csv", "sensitivity_interpolation.csv"]),
+    "08 own 4-mode deck and section model, Kaimal wind with a coefficient table, Storebaelt perturbed (v)": (
+        "08_buffeting", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
+                         "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
+                         "section_derivatives_file": DATA / "quasi_steady_bluff_k.csv",
+                         "flat_plate_wind_file": DATA / "four_mode_wind.json", "section_wind_file": DATA / "four_mode_wind.json",
+                         "bridge_wind_file": DATA / "four_mode_wind.json", "speeds": [10, 25, 40], "rho": 1.25},
+        []),
     "99 an empty results directory": ("99_summary", {}, []),
     "99 one result table only": ("99_summary", {"copy": "table_1.csv"}, ["summary.csv"]),
 }

@@ -23,6 +23,7 @@ from ..errors import AnalysisInputError
 from ..flutter import inputs
 from ..flutter.multimode import multimode
 from ..flutter.pk import in_wind, onset_table
+from .static import divergence_speed
 
 #: The default damping-ratio thresholds: zero (flutter or galloping) and 0.5 % of critical.
 THRESHOLDS = (0.0, 0.005)
@@ -124,3 +125,23 @@ def design_summary(modes, U_ref, factor=1.0, thresholds=THRESHOLDS, use=None, rh
                          margin=float(margin), met=bool(margin >= factor), crossings=crossings,
                          thresholds=tuple(sorted(set(levels.tolist()))), U_max=float(U_max),
                          resolution=float(speeds[1] - speeds[0]), table=table)
+
+
+def stable_speeds(modes, U, coefficients, rho=None, damping=None, use=None, aero="consistent", margin=0.97,
+                  n_speeds=40):
+    """``(speeds, limit)``: the speeds of ``U`` below ``margin`` times the lowest of the p-k onset (the first
+    speed at which a converged branch has no positive damping, on ``n_speeds`` speeds up to max U) and the
+    divergence speed of the mean wind -- those :func:`flutterlab.buffeting` can analyse."""
+    run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)
+    U = np.sort(np.atleast_1d(np.asarray(U, dtype=float)))
+    grid = np.union1d(np.linspace(U[-1] / n_speeds, U[-1], int(n_speeds)), U)
+    table = in_wind(run.modes, grid, rho=run.rho, damping=run.xi, aero=run.aero)
+    unstable = table[table["converged"] & (table["damping_ratio"] <= 0)]
+    critical = table.attrs.get("critical")
+    limits = [divergence_speed(run.modes, coefficients, run.rho)]
+    if critical is not None:
+        limits.append(critical.U)
+    if len(unstable):
+        limits.append(float(unstable["U"].min()))
+    limit = min(limits)
+    return U[U < margin * limit], float(limit)

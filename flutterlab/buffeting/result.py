@@ -146,6 +146,10 @@ class BuffetingResult:
         units = {"p": "m^2/Hz", "h": "m^2/Hz", "alpha": "rad^2/Hz"}
         where = f"node {self.nodes[self._station(node)]}"
         for axis, dof in zip(axes, DOFS):
+            if not (spectra[f"S_{dof}"] > 0).any():  # a DOF the modes do not move (a 2-DOF section's p)
+                axis.text(0.5, 0.5, f"no {dof} response", ha="center", transform=axis.transAxes)
+                axis.set(xlabel="f (Hz)", title=f"{dof}, {where}")
+                continue
             for U, rows in spectra.groupby("U"):
                 f, S = rows["f_Hz"].to_numpy(), rows[f"S_{dof}"].to_numpy()
                 line, = axis.loglog(f, S, lw=1, label=f"{U:g} m/s")

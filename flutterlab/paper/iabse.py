@@ -21,6 +21,7 @@ import pandas as pd
 from ..derivatives import FlutterDerivatives
 from ..errors import FlutterlabError
 from ..modes import Modes
+from .comparison import COLUMNS, compare
 from .sources import BENCHMARK, DATA
 #: The benchmark's air density (kg/m^3) and modal damping ratio.
 RHO, DAMPING = 1.22, 0.003
@@ -114,3 +115,61 @@ def compare_in_wind(table, step, k_sweep=None) -> pd.DataFrame:
             row["zeta K sweep diff %"] = 100 * (z_sweep - p.damping_ratio) / p.damping_ratio
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+# --- buffeting (issue 21): the published RMS responses of steps 11a, 11c and 2a -----------------------------
+
+#: The published RMS values flutterlab misses by more than the benchmark's scatter: (step, U, node, dof). Not
+#: passed by a wider bound but listed (data/paper/coverage.csv: absent, with the reason), shown apart by notebook
+#: 08 and checked to be still missed by tests/test_buffeting_benchmark.py. Unexplained so far: the midspan lateral
+#: response at 15 m/s (+17.6 % against 15 %) is quasi-static, where the continuation of the BB3 table beyond
+#: its largest Ured (17) decides the aerodynamic stiffness and damping.
+BUFFETING_KNOWN_MISSES = {("2a", 15, 36, "p")}
+#: The published speeds not compared: 11a at 75 m/s is 3 % below the flat plate's flutter speed, where the
+#: benchmark's participants scatter far beyond its stated tolerance (tests/test_buffeting_benchmark.py).
+BUFFETING_NOT_COMPARED = {("11a", 75)}
+#: The quantities of a published RMS row: (dof of BuffetingResult.rms, column, scale by B/2, label).
+_RMS_COLUMNS = (("p", "p", False, "RMS p (m)"), ("h", "h", False, "RMS h (m)"),
+                ("alpha", "alpha_B2", True, "RMS alpha B/2 (m)"))
+_NODE_NAMES = {36: "midspan", 26: "quarter span"}
+
+
+def published_buffeting(step=None) -> pd.DataFrame:
+    """Published RMS responses: step, U (m/s), node, p, h (m), alpha_B2 (RMS alpha times B/2, m) and the
+    relative scatter ``tolerance_p``, ``tolerance_h``, ``tolerance_alpha`` the benchmark reports."""
+    table = pd.read_csv(BENCHMARK / "iabse_tg31_buffeting_rms.csv", comment="#", dtype={"step": str})
+    return table if step is None else table[table["step"] == _step(step)].reset_index(drop=True)
+
+
+def buffeting_item(step, U, node) -> str:
+    """The item of a comparison row: ``"11c, 30 m/s"`` or ``"2a midspan (node 36), 30 m/s"``."""
+    where = f" {_NODE_NAMES.get(int(node), 'node')} (node {int(node)})" if step == "2a" else ""
+    return f"{step}{where}, {float(U):g} m/s"
+
+
+def compare_buffeting(step, result, B=31.0):
+    """``(rows, misses)``: the published RMS of ``step`` beside ``result`` (a :class:`BuffetingResult` of the
+    benchmark's inputs) at the speeds it has, as :func:`flutterlab.paper.compare` rows held to the benchmark's
+    scatter, and the :data:`BUFFETING_KNOWN_MISSES` apart (a frame with the same columns, not checked)."""
+    rows, misses = [], []
+    for r in published_buffeting(step).itertuples():
+        if r.U not in result.speeds or (step, int(r.U)) in BUFFETING_NOT_COMPARED:
+            continue
+        ours = result.rms[(result.rms["U"] == r.U) & (result.rms["node"] == r.node)].iloc[0]
+        for dof, column, scaled, label in _RMS_COLUMNS:
+            published = getattr(r, column)
+            if not np.isfinite(published):
+                continue
+            value = ours[dof] * (B / 2 if scaled else 1.0)
+            tolerance = 100 * getattr(r, f"tolerance_{dof}")
+            item = buffeting_item(step, r.U, r.node)
+            if (step, int(r.U), int(r.node), dof) in BUFFETING_KNOWN_MISSES:
+                misses.append({"table": f"IABSE TG3.1 step {step}", "item": item, "quantity": label, "paper": published,
+                               "this_work": value, "difference_percent": 100 * (value / published - 1),
+                               "tolerance_percent": tolerance, "note": "known miss, unexplained (paper.iabse.BUFFETING_KNOWN_MISSES)"})
+                continue
+            rows.append((item, label, published, value, tolerance))
+    note = "the benchmark's participants scatter by up to the tolerance; flutterlab is one participant"
+    frame = compare(f"IABSE TG3.1 step {step} (Diana et al. 2020; wawi test suite)", [r[0] for r in rows],
+                    [r[1] for r in rows], [r[2] for r in rows], [r[3] for r in rows], [r[4] for r in rows], note)
+    return frame, pd.DataFrame(misses, columns=COLUMNS)

@@ -16,8 +16,9 @@ from .sources import PAPER_TABLES, REPOSITORY, RESULTS
 #: Tables of the paper whose structure and derivatives are unpublished (section 4.2).
 NOT_REPRODUCIBLE = ("table_9",)
 #: Published benchmark results compared besides the paper's tables (the IABSE TG3.1 notebook:
-#: the section model, step 11c, and the 12-mode full bridge, step 2a).
-BENCHMARKS = ("iabse_step_11c", "iabse_step_2a")
+#: the section model, step 11c, and the 12-mode full bridge, step 2a; notebook 08: the buffeting RMS of
+#: steps 11a, 11c and 2a).
+BENCHMARKS = ("iabse_step_11c", "iabse_step_2a", "iabse_buffeting")
 
 #: What a reproduced table is computed from: the package, the notebooks' sources and the data.
 SOURCE_PATTERNS = ("flutterlab/**/*.py", "notebooks/*.md", "data/**/*")

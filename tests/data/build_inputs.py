@@ -18,6 +18,9 @@ committed; this script says how each was made.
   and 10 % more mass per metre (so not the paper's model).
 * ``three_span_lighter.json`` -- the three-span bridge of notebook 03 with 15 % less deck mass
   and mass inertia.
+* ``four_mode_wind.json``, ``four_mode_coefficients.csv`` -- written by hand (not by this script): a wind
+  file for the four-mode deck (Kaimal spectra, Sears' admittance) whose coefficients are a table
+  beside it, at 0.5 deg incidence.
 """
 
 import json
