@@ -10,6 +10,7 @@ parts:
           - file: cable
           - file: modes
       - file: flutter
+      - file: buffeting
       - file: sensitivity
   - caption: Examples (executed notebooks)
     chapters:
