@@ -10,6 +10,7 @@ parts:
           - file: cable
           - file: modes
       - file: flutter
+      - file: buffeting
       - file: sensitivity
   - caption: Examples (executed notebooks)
     chapters:
@@ -20,6 +21,7 @@ parts:
       - file: executed/05_full_bridge_iabse
       - file: executed/06_in_wind_iabse
       - file: executed/07_sensitivity
+      - file: executed/08_buffeting
       - file: executed/99_summary
   - caption: Using it
     chapters:
