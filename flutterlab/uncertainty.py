@@ -21,7 +21,6 @@ derivative tables or structures) the same way.
 
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -29,6 +28,7 @@ import pandas as pd
 
 from .derivatives import FlutterDerivatives
 from .derivatives import table as _derivative_table
+from .cluster import dask_client
 from .fem import Model
 from .flutter.direct import direct
 from .flutter.multimode import multimode
@@ -183,26 +183,6 @@ def onset_summary(result) -> dict:
     return {"U": c.U, "omega": c.omega, "K": c.K, "mode": c.mode, "flutter": True, "failed": False, "message": ""}
 
 
-@contextlib.contextmanager
-def _dask_client(client, n_workers):
-    """The Client to use: the one given, the active one, or a LocalCluster for the duration."""
-    from distributed import Client, LocalCluster
-
-    if client is not None:
-        yield client
-        return
-    try:
-        from distributed import get_client
-
-        yield get_client()
-        return
-    except ValueError:  # no client active
-        pass
-    with LocalCluster(n_workers=n_workers, threads_per_worker=1, dashboard_address=None) as cluster, \
-            Client(cluster) as local:
-        yield local
-
-
 def _progress(iterable, total, progress, what):
     if not progress:
         return iterable
@@ -224,22 +204,21 @@ def map_analyses(function, items, client=None, progress=True, n_workers=None, sh
                  batch_size=None):
     """``[function(item, **shared) for item in items]``, through dask.distributed.
 
-    ``client``: a ``distributed.Client`` (any cluster), ``None`` (the active client, else a
-    ``LocalCluster`` of ``n_workers`` single-threaded worker processes for this call), or
-    ``"serial"`` (this process, no Dask).  ``shared`` keyword arguments (a structure, a base
+    ``client``: a ``distributed.Client`` (any cluster) or its address, ``None`` (the active
+    client, else a ``LocalCluster`` of ``n_workers`` single-threaded worker processes for this
+    call), ``"local"`` (such a LocalCluster) or ``"serial"`` (this process, no Dask): as
+    everywhere, :func:`flutterlab.cluster.dask_client`.  ``shared`` keyword arguments (a structure, a base
     table) are sent to the workers once, not with every item.  Items travel in batches of
     ``batch_size`` (default: about BATCHES_PER_THREAD tasks per worker thread).  Results keep the
     order of ``items`` whatever order they finish in.
     """
     items = list(items)
     shared = dict(shared or {})
-    if isinstance(client, str):
-        if client != "serial":
-            raise AnalysisInputError(f"map_analyses: client must be a dask Client, None or 'serial', got {client!r}")
-        return [function(item, **shared) for item in _progress(items, len(items), progress, what)]
-    from distributed import as_completed
+    with dask_client(client, n_workers, default="active", where="map_analyses") as active:
+        if active is None:
+            return [function(item, **shared) for item in _progress(items, len(items), progress, what)]
+        from distributed import as_completed
 
-    with _dask_client(client, n_workers) as active:
         if batch_size is None:
             threads = max(sum(active.nthreads().values()), 1)
             batch_size = max(1, -(-len(items) // (BATCHES_PER_THREAD * threads)))

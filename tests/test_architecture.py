@@ -18,7 +18,7 @@ from import_graph import ROOT, build, strongly_connected
 #: The layers of ARCHITECTURE.md, lowest first; a module may import its own layer or lower ones.
 LAYERS = [
     ["flutterlab.errors", "flutterlab.conventions", "flutterlab.defaults", "flutterlab._validate",
-     "flutterlab._moved"],
+     "flutterlab._moved", "flutterlab.cluster"],
     ["flutterlab.symbolic", "flutterlab._generated"],
     ["flutterlab.derivatives", "flutterlab.aero", "flutterlab.wind"],
     ["flutterlab.modes"],

@@ -327,9 +327,18 @@ class Assembly:
             self._raise_mechanism(moving, "move freely (the stiffness is singular)",
                                   pivots=pivot_columns)
 
+    def __getstate__(self):
+        # SuperLU cannot be pickled (an assembly sent to a cluster's workers): refactorized there
+        # on first use by stiffness_solver
+        state = dict(self.__dict__)
+        state.pop("_stiffness_lu", None)
+        return state
+
     def stiffness_solver(self):
         """``b -> K^{-1} b`` reusing the factorization of the mechanism check,
         ``K^{-1} = D^{1/2} S^{-1} D^{1/2}`` (the regularization shifts it by 1e-15 relative)."""
+        if "_stiffness_lu" not in self.__dict__:
+            self.check_mechanism()
         lu, d = self._stiffness_lu, self._stiffness_scale
 
         def solve(b):

@@ -59,27 +59,30 @@ def refine_locally(problem, tracked):
     return tracked
 
 
-def solve_grid(problem, K, refine_grid: bool):
-    eigen = sweep(problem, K)
+def solve_grid(problem, K, refine_grid: bool, pool=None):
+    eigen = sweep(problem, K, pool=pool)
     tracked = _clean(track(eigen))
     if refine_grid:
         for _ in range(grids.REFINEMENT_PASSES):
             flags = grids.uncertain_intervals(tracked)
             if not flags.any():
                 break
-            extra = sweep(problem, grids.subdivide(tracked.K, flags))
+            extra = sweep(problem, grids.subdivide(tracked.K, flags), pool=pool)
             eigen = type(eigen).concatenate([eigen, extra])
             tracked = _clean(track(eigen))
         tracked = refine_locally(problem, tracked)
     return tracked
 
 
-def run(problem, K, refine_grid: bool, names_of):
+def run(problem, K, refine_grid: bool, names_of, pool=None):
     """Solve, track, find and refine every crossing. ``names_of(tracked)`` names the branches.
 
+    ``pool`` (a :class:`flutterlab.cluster.Pool` holding ``problem``, or None): where the sweeps'
+    blocks of K are solved (steps 1 and 3's re-solves); the tracking, the continuation points and
+    the refinement of the crossings (a few sparse LUs each) run here.
     Returns a :class:`.result.SolvedRun` for the solvers to report (:func:`.result.reported`).
     """
-    tracked = solve_grid(problem, K, refine_grid)
+    tracked = solve_grid(problem, K, refine_grid, pool)
     crossings = [refine(c, problem, problem.B_ref) for c in interpolated_crossings(tracked, problem.B_ref)]
     names = names_of(tracked)
     critical = critical_state(crossings, names)

@@ -31,6 +31,7 @@ import numpy as np
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError, ModelError
 from .. import _validate
+from ..cluster import Pool, dask_client
 from ..fem.modal import natural_modes
 from ..modes import Modes
 from . import inputs, plausibility
@@ -59,6 +60,14 @@ PROGRESS_DOF = 2_000
 SINGLE_PRECISION_DOF = 3_000
 #: Natural modes computed beyond the followed ones, to count the roots near the followed band.
 EXTRA_MODES = 10
+#: The sweep is solved in blocks of this many consecutive K (the dense solver's no larger than
+#: memory allows): the tasks of a cluster, and the same serially, so that a root is bitwise the
+#: same wherever it is solved -- what a block computes depends on the block (batched BLAS products
+#: round differently for another number of K; the sparse solver warm-starts each K of a block
+#: from the roots of the one before, :mod:`.projected`, the first from the natural modes alone).
+#: A cold start costs about a third more LUs: 8 K per block keep about 90 % of the warm start's
+#: saving and leave 11 tasks to balance for 89 K.
+BLOCK_K = 8
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -111,14 +120,16 @@ class DirectProblem:
         # how the sparse solver's K were solved: projected or by Arnoldi, with the projected
         # path's expansions and sparse LUs in all (benchmarks and tests read them)
         self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0}
+        # decided here, so that it travels with the problem to a cluster's workers
+        self.projecting = solver == "sparse" and self.n >= PROJECTED_DOF
         if solver == "sparse":
             # sparse, never n x n dense: mass_stack gives a list of sparse matrices (see there)
             self.mass, self.damping, self.stiffness = asm.M.tocsc(), damping, asm.K.tocsc()
             self.projected = ProjectedStrategy(self.pencil, damping, self.stiffness,
                                                followed if natural_shapes is None else natural_shapes, followed,
-                                               self.counts, self.vector_dtype)
+                                               self.vector_dtype)
             self.arnoldi = ArnoldiStrategy(self.pencil, natural, self.rayleigh, self.vector_dtype)
-            self.chunk = 1
+            self.chunk = BLOCK_K
         if solver == "dense":
             self.dense = DenseStrategy(asm, damping, aero, self.weights, rho, self.pencil, self.vector_dtype)
             self.mass, self.damping, self.stiffness = self.dense.mass, self.dense.damping, self.dense.stiffness
@@ -141,21 +152,46 @@ class DirectProblem:
 
     def solve(self, K) -> Eigen:
         """The followed branches' roots at each K of the block (:func:`.eigen.sweep` calls it)."""
+        eigen, counts = self.solve_block(K)
+        self.add_counts(counts)
+        return eigen
+
+    def add_counts(self, counts):
+        for name, count in counts.items():
+            self.counts[name] += count
+
+    def blocks(self, K) -> list:
+        """The K of a sweep cut into the blocks :meth:`solve_block` solves: BLOCK_K consecutive K
+        (fewer when memory limits the dense stack), each a task on a cluster, the same serially."""
+        K = np.asarray(K, dtype=float)
+        size = min(self.chunk, BLOCK_K)
+        return [K[start:start + size] for start in range(0, len(K), size)]
+
+    def solve_block(self, K) -> tuple[Eigen, dict]:
+        """``(Eigen, counts)``: the followed roots at each K of the block, and how they were solved.
+
+        Depends on nothing but the problem and the block (the problem is not changed), so it runs
+        on any worker: each K of the sparse solver's block is warm-started from the one before it.
+        """
         K = np.asarray(K, dtype=float)
         lam_p, y_p = self.predictor.predict(K)
+        counts = dict.fromkeys(self.counts, 0)
         if self.solver == "dense":
-            return self.dense.solve(K, lam_p, self.predictor.shapes_of(y_p))
-        parts = []
+            return self.dense.solve(K, lam_p, self.predictor.shapes_of(y_p)), counts
+        parts, warm = [], None
         for j, k in enumerate(K):
-            found = self.projected.solve(k, lam_p[j], y_p[j]) if self.n >= PROJECTED_DOF else None
+            found = self.projected.solve(k, lam_p[j], y_p[j], warm) if self.projecting else None
             if found is None:  # a small model, or the projection did not converge
-                self.counts["arpack"] += 1
+                counts["arpack"] += 1
                 found = self.arnoldi.solve(k, lam_p[j], self.predictor.shapes_of(y_p[j:j + 1])[0])
             else:
-                self.counts["projected"] += 1
+                counts["projected"] += 1
+                warm = found[3]
+                for name, count in found[4].items():
+                    counts[name] += count
             parts.append(found)
         return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
-                     np.stack([p[2] for p in parts]))
+                     np.stack([p[2] for p in parts])), counts
 
 
 def _rayleigh(damping, n_modes_for_damping, modes):
@@ -214,7 +250,7 @@ def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
 
 
 def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consistent", n_modes_for_damping=2,
-           n_branches=NAMING_MODES, solver="auto") -> FlutterResult:
+           n_branches=NAMING_MODES, solver="auto", client=None, n_workers=None) -> FlutterResult:
     """Full-order flutter analysis of a :class:`flutterlab.fem.Model` (Eqs. 13-17).
 
     At each K the roots of the full problem that continue the ``n_branches`` lowest natural
@@ -235,11 +271,28 @@ def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consiste
     grid of reduced frequencies on the first deck's width (default: as :func:`multimode`).
     The branches are named after the natural mode that dominates them at the lowest wind
     speed; the participation table projects the critical eigenvector onto the natural modes.
+
+    ``client``: where the K sweep is solved (:mod:`flutterlab.cluster`): None or "serial" (this
+    process), a ``distributed.Client`` (e.g. ``Client("tcp://scheduler:8786")``) or its address,
+    or "local" (a LocalCluster of ``n_workers`` worker processes for this call).  The problem --
+    the model's assembled matrices, natural modes and strategies -- is built here, sent to every
+    worker once and kept there; each task solves one block of K (:meth:`DirectProblem.blocks`:
+    BLOCK_K consecutive K; the sparse solver's warm start never crosses a block) and
+    returns its roots and vectors.  Tracking is a serial pass over the returned roots here (about
+    1 % of the sweep); the re-solves where the tracking lost confidence are sweeps, on the workers
+    again; the continuation points and the refinement of the crossings are Newton steps of a few
+    sparse LUs each, run here where the problem already is (a few per cent of the run; shipping
+    them would cost more than they take).  The results are the serial ones bitwise: the same
+    blocks solved by the same code.
     """
     checked = inputs.direct_inputs(model, rho, aero, damping, solver, n_branches)
     grid, refine_grid = inputs.frequency_grid(K, checked.terms, checked.asm.B_ref)
     problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
-    out = run(problem, grid, refine_grid, direct_branch_names(modes, problem.asm))
+    with dask_client(client, n_workers, where="direct") as active:
+        pool = None if active is None else Pool(active, problem)
+        out = run(problem, grid, refine_grid, direct_branch_names(modes, problem.asm), pool)
+        if pool is not None:
+            pool.release()
     critical = out.critical
     participation = direct_participation(modes, problem.asm, None if critical is None else critical.vector)
     a0, a1 = problem.rayleigh

@@ -149,20 +149,37 @@ def _progress(blocks, problem):
         return blocks
     from tqdm import tqdm
 
-    return tqdm(blocks, desc=f"direct, {getattr(problem, 'n', '')} DOFs", unit="K", leave=False)
+    return tqdm(blocks, desc=f"direct, {getattr(problem, 'n', '')} DOFs", unit="block", leave=False)
 
 
-def sweep(problem, K, chunk=None) -> Eigen:
+def _solve_block(problem, block):
+    return problem.solve_block(block)
+
+
+def sweep(problem, K, chunk=None, pool=None) -> Eigen:
     """The K loop: solve Eq. (14) for each block of K.
 
     A problem with a ``solve(K_block) -> Eigen`` method (the direct problem, dense or sparse)
     solves itself; otherwise ``problem`` provides ``mass_stack(K) -> (nK, n, n)``,
     ``damping``, ``stiffness``, ``chunk`` (how many K to hold in memory at once) and
     ``n_branches`` (how many roots to follow, None for all), solved by :func:`solve_companion`.
+
+    ``pool`` (a :class:`flutterlab.cluster.Pool` holding ``problem``): a problem with
+    ``blocks(K)`` and ``solve_block(K_block) -> (Eigen, counts)`` (the direct one) has its
+    blocks solved as the pool's tasks, on a cluster's workers, and gets their counts.
     """
     K = np.asarray(K, dtype=float)
-    chunk = chunk or getattr(problem, "chunk", len(K)) or len(K)
-    blocks = [K[start:start + chunk] for start in range(0, len(K), chunk)]
+    if pool is not None and hasattr(problem, "solve_block"):
+        solved = pool.map(_solve_block, problem.blocks(K), name="flutterlab-sweep")
+        for _, counts in solved:
+            problem.add_counts(counts)
+        parts = [eigen for eigen, _ in solved]
+        return Eigen.concatenate(parts) if len(parts) != 1 else parts[0]
+    if chunk is None and hasattr(problem, "blocks"):
+        blocks = problem.blocks(K)
+    else:
+        chunk = chunk or getattr(problem, "chunk", len(K)) or len(K)
+        blocks = [K[start:start + chunk] for start in range(0, len(K), chunk)]
     parts = []
     for block in _progress(blocks, problem):
         if hasattr(problem, "solve"):

@@ -5,9 +5,10 @@ At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted,
 natural modes already span them to a good approximation: the reduced problem on the followed
 modes predicts them (:class:`.predictor.ModalPredictor`).  So the roots are sought in a basis
 ``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
-the EXTRA_MODES beyond -- with the roots converged at the last K solved (a warm start that
-saves about a third of the factorizations; a root then depends on what was solved before only
-within its accuracy), and grows:
+the EXTRA_MODES beyond -- with the roots converged at the last K solved in the same block of K
+(a warm start that saves about a third of the factorizations; a root then depends on the earlier K
+of its block only within its accuracy, and on nothing else: the blocks are the same serially and
+on a cluster, so the roots are too), and grows:
 
 .. math::  V^H T(\lambda) V\, y = 0,\qquad x = V y,\qquad
            V \leftarrow \operatorname{orth}\,[\,V,\; w\,]
@@ -326,30 +327,33 @@ class ProjectedStrategy:
 
     ``pencil`` the problem's :class:`.sparse.SparsePencil`, ``damping`` and ``stiffness`` its
     sparse ``C`` and ``K_s``; ``basis`` (n, p0) the natural modes, orthonormalized once here, with
-    their K-independent products and the ``followed`` shapes' coordinates in it.  ``counts`` (a
-    dict, the problem's) gets the expansions and sparse LUs of every K solved.
+    their K-independent products and the ``followed`` shapes' coordinates in it.  It keeps no
+    state from one K to the next: the warm start is passed in (``warm``), so that a K's roots
+    depend only on what its caller solved before it (:meth:`.direct.DirectProblem.solve_block`:
+    the earlier K of its block), wherever the block runs.
     """
 
-    def __init__(self, pencil, damping, stiffness, basis, followed, counts, vector_dtype=complex):
-        self.pencil, self.counts, self.vector_dtype = pencil, counts, vector_dtype
+    def __init__(self, pencil, damping, stiffness, basis, followed, vector_dtype=complex):
+        self.pencil, self.vector_dtype = pencil, vector_dtype
         self.basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
         self.basis_products = (damping @ self.basis, stiffness @ self.basis)
         self._followed_coordinates = self.basis.T @ followed
-        self._previous = None
         self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, stiffness))
 
-    def solve(self, K, lam_p, y_p):
-        """``(lam, X, error)`` of the followed branches at K (``lam_p`` (n_b,) predicted, ``y_p``
-        their modal coordinates), or None when the iteration does not converge (then
-        shift-invert Arnoldi solves this K)."""
+    def solve(self, K, lam_p, y_p, warm=None):
+        """``(lam, X, error, X_warm, counts)`` of the followed branches at K (``lam_p`` (n_b,)
+        predicted, ``y_p`` their modal coordinates; ``warm`` (n, n_b) the roots of the K solved
+        before, or None), or None when the iteration does not converge (then shift-invert Arnoldi
+        solves this K).  ``X_warm`` is the warm start of the next K, ``counts`` the expansions and
+        sparse LUs it took."""
         mt_values = self.pencil.mass_values(K)
         mats, norms = self.pencil.coefficients(K, mt_values)
         groups = branch_groups(lam_p)
         solves = ShiftedSolves(self.pencil, mt_values)
         projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
                                 self._hermitian)
-        if self._previous is not None:
-            projection.expand(self._previous)  # the roots of the last K solved: a warm start
+        if warm is not None:
+            projection.expand(warm)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p
         coordinates /= np.linalg.norm(coordinates, axis=0)
         try:
@@ -358,13 +362,11 @@ class ProjectedStrategy:
             found = None
         if found is None:
             return None
-        self.counts["expansions"] += found.expansions
-        self.counts["factorizations"] += solves.factorizations
+        counts = {"expansions": found.expansions, "factorizations": solves.factorizations}
         corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R)
         error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
             lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)
         except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
             return None
-        self._previous = X
-        return lam, X.astype(self.vector_dtype), error
+        return lam, X.astype(self.vector_dtype), error, X, counts

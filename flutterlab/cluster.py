@@ -1,0 +1,130 @@
+"""Where the independent solves of an analysis run: this process, or the workers of a Dask cluster.
+
+The one way flutterlab gets a ``dask.distributed.Client`` (:func:`dask_client`) and maps a function
+over independent items with data that is sent once (:class:`Pool`): the K sweep of
+:func:`flutterlab.flutter.direct`, the p-k branches of ``in_wind`` / ``in_wind_direct`` and the
+studies of :mod:`flutterlab.uncertainty` all go through it.
+
+``client`` is, everywhere:
+
+- a ``distributed.Client`` -- any cluster, e.g. ``Client("tcp://scheduler:8786")``;
+- an address string ``"tcp://host:port"`` (a Client is opened on it for the call);
+- ``"local"`` -- a ``LocalCluster`` of ``n_workers`` single-threaded worker *processes* for the
+  call (processes, not threads: SuperLU and LAPACK hold the GIL);
+- ``"serial"`` -- this process, no Dask;
+- ``None`` -- the caller's default: serial for one analysis (``direct``, ``in_wind``), the active
+  client or else a LocalCluster for a study.
+
+``distributed`` is imported only when a cluster is used.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import uuid
+
+from .errors import AnalysisInputError
+
+__all__ = ["dask_client", "Pool", "CHOICES"]
+
+#: What ``client`` may be besides a Client or an address.
+CHOICES = ("serial", "local")
+
+
+def _check(client, where):
+    if client is None or not isinstance(client, str):
+        return
+    if client in CHOICES or client.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        return
+    raise AnalysisInputError(
+        f"{where}: client must be a dask Client, a scheduler address ('tcp://host:8786'), "
+        f"'local', 'serial' or None, got {client!r}")
+
+
+def _active_client():
+    from distributed import get_client
+
+    try:
+        return get_client()
+    except ValueError:  # no client active
+        return None
+
+
+@contextlib.contextmanager
+def dask_client(client=None, n_workers=None, default="serial", where="flutterlab"):
+    """The Client to use for the duration of a ``with`` block, or None for serial.
+
+    ``client`` as the module docstring says; ``default`` what None means: ``"serial"`` (one
+    analysis) or ``"active"`` (a study: the active client, else a LocalCluster of ``n_workers``
+    worker processes started for the block).
+    """
+    _check(client, where)
+    if client is None:
+        client = default
+    if isinstance(client, str) and client == "serial":
+        yield None
+        return
+    if isinstance(client, str) and client == "active":
+        active = _active_client()
+        if active is not None:
+            yield active
+            return
+        client = "local"
+    from distributed import Client, LocalCluster
+
+    if isinstance(client, str) and client == "local":
+        with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as local:
+            yield local
+        return
+    if isinstance(client, str):  # an address
+        with Client(client) as remote:
+            yield remote
+        return
+    yield client
+
+
+def threads(client) -> int:
+    """Worker threads of a cluster (1 for serial)."""
+    if client is None:
+        return 1
+    return max(sum(client.nthreads().values()), 1)
+
+
+def _apply(function, shared, item):
+    return function(shared, item)
+
+
+class Pool:
+    """``function(shared, item)`` for each item, serially or on a cluster's workers.
+
+    ``shared`` (a problem: a model and its assembled matrices) goes to every worker once
+    (``Client.scatter(broadcast=True)``) and stays there for every ``map``; each item travels
+    with its task, each result back.  Results keep the order of the items.  A task lost with a
+    worker is recomputed by Dask on another one (the shared data is on all of them).  Serially
+    (``client=None``) the same function runs on the same items in order, in this process.
+    """
+
+    def __init__(self, client, shared):
+        self.client, self.shared = client, shared
+        self._future = None if client is None else client.scatter(shared, broadcast=True, hash=False)
+
+    @property
+    def workers(self) -> int:
+        return threads(self.client)
+
+    def map(self, function, items, name="flutterlab"):
+        """``[function(shared, item) for item in items]``; on a cluster one task per item, its key
+        ``name-<call>-<index>`` (what a dashboard or a test watching the scheduler sees)."""
+        items = list(items)
+        if self.client is None:
+            return [function(self.shared, item) for item in items]
+        call = uuid.uuid4().hex[:12]
+        futures = self.client.map(_apply, [function] * len(items), [self._future] * len(items), items,
+                                  key=[f"{name}-{call}-{i}" for i in range(len(items))])
+        return self.client.gather(futures)
+
+    def release(self):
+        if self._future is not None:
+            self._future.release()
+            self._future = None

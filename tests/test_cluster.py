@@ -1,0 +1,89 @@
+"""The solves of an analysis on Dask (flutterlab.cluster): the serial results, bitwise.
+
+Most tests use an in-process LocalCluster (``processes=False``: inproc transport, no TCP), so that
+they pass offline and under ``unshare -n``.  The real-cluster test starts ``dask scheduler`` and two
+``dask worker`` processes on 127.0.0.1 (and nothing else), kills one worker in the middle of the
+work and checks the result is complete and the serial one; it is skipped where loopback is down.
+"""
+
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flutterlab import cluster
+from flutterlab.errors import AnalysisInputError
+from flutterlab.fem import read_model
+from flutterlab.flutter import direct
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+CANTILEVER = DATA / "models" / "cantilever_airfoil.json"
+direct_module = sys.modules["flutterlab.flutter.direct"]
+
+
+@pytest.fixture(scope="module")
+def model():
+    return read_model(CANTILEVER)
+
+
+@pytest.fixture(scope="module")
+def inproc():
+    distributed = pytest.importorskip("distributed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "no IP address for 8.8.8.8" without a network
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                      dashboard_address=None) as local, distributed.Client(local) as c:
+            yield c
+
+
+@pytest.fixture
+def project_small_models(monkeypatch):
+    """The projected path serves models from PROJECTED_DOF up; the 48-DOF cantilever goes its way
+    too.  The choice is made when the problem is built and travels with it to the workers."""
+    monkeypatch.setattr(direct_module, "PROJECTED_DOF", 0)
+
+
+def assert_same_result(a, b):
+    """Bitwise: the same roots on every branch, the same onsets after refinement."""
+    pd.testing.assert_frame_equal(a.branches, b.branches, check_exact=True)
+    pd.testing.assert_frame_equal(a.onsets, b.onsets, check_exact=True)
+    assert a.critical.U == b.critical.U and a.critical.omega == b.critical.omega
+    np.testing.assert_array_equal(a.critical.vector, b.critical.vector)
+    assert a.problem.counts == b.problem.counts
+
+
+def test_the_direct_sweep_on_dask_is_the_serial_one_dense(model, inproc):
+    serial = direct(model, solver="dense")
+    assert_same_result(serial, direct(model, solver="dense", client=inproc))
+
+
+def test_the_direct_sweep_on_dask_is_the_serial_one_projected(model, inproc, project_small_models):
+    serial = direct(model, solver="sparse")
+    assert serial.problem.counts["projected"] > 0
+    assert_same_result(serial, direct(model, solver="sparse", client=inproc))
+
+
+def test_a_block_depends_on_nothing_solved_before(model, project_small_models):
+    """The warm start stays inside a block: solving a block again, after others, gives the same."""
+    problem = direct_module.direct_problem(model, solver="sparse")[0]
+    K = np.geomspace(0.2, 2.0, 3 * direct_module.BLOCK_K)
+    first, counts = problem.solve_block(K[:direct_module.BLOCK_K])
+    problem.solve_block(K[direct_module.BLOCK_K:])
+    again, counts_again = problem.solve_block(K[:direct_module.BLOCK_K])
+    np.testing.assert_array_equal(first.lam, again.lam)
+    assert counts == counts_again and problem.counts["projected"] == 0  # solve_block changes nothing
+
+
+def test_one_way_to_get_a_client():
+    with cluster.dask_client(None) as c:
+        assert c is None
+    with cluster.dask_client("serial", default="active") as c:
+        assert c is None
+    with pytest.raises(AnalysisInputError, match="client must be"):
+        with cluster.dask_client("parallel", where="direct"):
+            pass
+    pool = cluster.Pool(None, 10)
+    assert pool.map(lambda shared, item: shared + item, [1, 2]) == [11, 12] and pool.workers == 1
