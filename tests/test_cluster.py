@@ -17,10 +17,14 @@ import pytest
 from flutterlab import cluster
 from flutterlab.errors import AnalysisInputError
 from flutterlab.fem import read_model
-from flutterlab.flutter import direct
+from flutterlab.derivatives import FlutterDerivatives
+from flutterlab.flutter import direct, in_wind, in_wind_direct
+from flutterlab.modes import Modes
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 CANTILEVER = DATA / "models" / "cantilever_airfoil.json"
+FULL_BRIDGE = DATA / "modes" / "full_bridge_modes.json"
+BB3 = DATA / "derivatives" / "bb3_derivatives.csv"
 direct_module = sys.modules["flutterlab.flutter.direct"]
 
 
@@ -87,3 +91,34 @@ def test_one_way_to_get_a_client():
             pass
     pool = cluster.Pool(None, 10)
     assert pool.map(lambda shared, item: shared + item, [1, 2]) == [11, 12] and pool.workers == 1
+
+
+def assert_same_table(a, b, exact=True):
+    """Bitwise, or (the modal p-k, whose serial path solves the branches of a speed as one batch)
+    each root within 1e-12 of |lambda|: far inside the p-k tolerance of 1e-11."""
+    if exact:
+        pd.testing.assert_frame_equal(a, b, check_exact=True)
+        assert a.attrs["onsets"] == b.attrs["onsets"]
+        assert a.attrs["critical"].U == b.attrs["critical"].U
+        return
+    assert a["converged"].tolist() == b["converged"].tolist() and a["branch"].tolist() == b["branch"].tolist()
+    scale = np.nanmax(np.hypot(a["sigma"], a["omega"]))
+    for column in ("sigma", "omega"):
+        np.testing.assert_allclose(b[column], a[column], rtol=0, atol=1e-12 * scale, equal_nan=True)
+    assert len(a.attrs["onsets"]) == len(b.attrs["onsets"])
+    assert b.attrs["critical"].U == pytest.approx(a.attrs["critical"].U, rel=1e-10)
+
+
+def test_in_wind_direct_on_dask_is_the_serial_table(model, inproc):
+    speeds = np.arange(60.0, 120.01, 10.0)
+    serial = in_wind_direct(model, speeds, rho=1.25, n_branches=4)
+    assert serial.attrs["critical"] is not None
+    assert_same_table(serial, in_wind_direct(model, speeds, rho=1.25, n_branches=4, client=inproc))
+
+
+def test_in_wind_on_dask_is_the_serial_table(inproc):
+    modes = Modes.from_json(FULL_BRIDGE, FlutterDerivatives.from_csv(BB3))
+    speeds = np.arange(10.0, 72.01, 2.0)
+    serial = in_wind(modes, speeds, rho=1.22, damping=0.003)
+    assert serial.attrs["critical"] is not None
+    assert_same_table(serial, in_wind(modes, speeds, rho=1.22, damping=0.003, client=inproc), exact=False)

@@ -51,6 +51,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from ..cluster import Pool, dask_client
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
 from . import inputs
@@ -289,6 +290,54 @@ def _solve_speeds(pk, speeds, branches, tol, max_iter):
     return rows
 
 
+def _follow_branch(pk, task):
+    """One branch over the speeds from its history, alone: ``[(lam, vec, iterations, status)]``.
+
+    What :func:`_solve_speeds` does for this branch, as long as no other branch collapses onto it
+    (:func:`_solve_speeds_pool` checks that afterwards, serially)."""
+    history, speeds, tol, max_iter = task
+    branch = _Branches.__new__(_Branches)
+    branch.history = [list(history)]
+    out = []
+    for U in speeds:
+        ref_vec, ref_lam, predicted = branch.reference(0, U)
+        start = predicted.imag if predicted.imag > 0 else abs(ref_lam)
+        lam, vec, its, status = pk.solve(np.array([U]), np.array([start]), ref_vec[None], np.array([ref_lam]),
+                                         np.array([predicted]), tol, max_iter)
+        if not status[0]:
+            branch.add(0, U, lam[0], vec[0])
+        out.append((lam[0], vec[0], int(its[0]), status[0]))
+    return out
+
+
+def _solve_speeds_pool(pool, pk, speeds, branches, tol, max_iter):
+    """:func:`_solve_speeds` with each branch followed over every speed as one task on the pool's
+    workers, then the speeds walked in increasing U here: where a branch collapsed onto another's
+    root (:func:`_collapsed`, the only coupling of the branches) it is marked lost at that speed as
+    serially, and followed again from its history without that root (a new task)."""
+    n_b = len(branches.index)
+    tasks = [(branches.history[k], speeds, tol, max_iter) for k in range(n_b)]
+    results = pool.map(_follow_branch, tasks, name="flutterlab-pk")
+    rows = []
+    for i, U in enumerate(speeds):
+        ref_vec = np.array([branches.reference(k, U)[0] for k in range(n_b)])
+        lam = np.array([results[k][i][0] for k in range(n_b)])
+        vec = np.array([results[k][i][1] for k in range(n_b)])
+        status = [results[k][i][3] for k in range(n_b)]
+        checked = _collapsed(pk, lam, vec, ref_vec, status)
+        lost = [k for k in range(n_b) if checked[k] and not status[k]]
+        if lost and i + 1 < len(speeds):
+            again = pool.map(_follow_branch, [(branches.history[k], speeds[i + 1:], tol, max_iter) for k in lost],
+                             name="flutterlab-pk")
+            for k, follow in zip(lost, again):
+                results[k] = results[k][:i + 1] + follow
+        for k in range(n_b):
+            if not checked[k]:
+                branches.add(k, U, lam[k], vec[k])
+            rows.append((U, k, lam[k], results[k][i][2], checked[k]))
+    return rows
+
+
 def _collapsed(pk, lam, vec, ref_vec, status):
     """Flag a branch that converged onto another branch's root (the one that correlates less)."""
     status = list(status)
@@ -449,7 +498,7 @@ def _followed(modes, follow):
 
 
 def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", follow=None,
-            tol=PK_TOLERANCE, max_iter=PK_ITERATIONS) -> pd.DataFrame:
+            tol=PK_TOLERANCE, max_iter=PK_ITERATIONS, client=None, n_workers=None) -> pd.DataFrame:
     """In-wind frequencies and damping of every branch at the wind speeds ``U``: the p-k method.
 
     ``modes``, ``use``, ``rho``, ``damping`` and ``aero`` as for :func:`multimode`; ``follow`` the
@@ -473,6 +522,13 @@ def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="co
     :class:`CriticalState`, or None), ``"message"``, ``"tolerance"``, ``"method"`` ("p-k").
     The p-k onset coincides with :func:`multimode`'s (the module docstring says why), so a U grid
     dense enough to follow the branches and spanning the onset reproduces the K sweep's flutter speed.
+
+    ``client`` (as :func:`flutterlab.flutter.direct`; None: serial): each branch is followed over
+    all the speeds as one task on the workers, the p-k matrices sent once; the check that no branch
+    collapsed onto another's root and the onsets' refinement (Brent, a few solves) run here.  The
+    table is the serial one: a branch's roots are computed alone, where serially the branches of a
+    speed are solved as one batch (bitwise the same for ``in_wind_direct``'s Newton per branch; for
+    the modal problem batched products may round differently, to about 1e-15).
     """
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
@@ -484,12 +540,18 @@ def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="co
     problem = ModalProblem(omega, modes.generalized_mass, xi, terms, float(modes.B_ref), rho)
     pk = _PKProblem(problem, terms)
     branches = _Branches(omega, xi, np.eye(len(omega)), _followed(modes, follow))
-    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k")
+    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k", client, n_workers)
 
 
-def _run(pk, speeds, branches, mode_labels, tol, max_iter, method):
+def _run(pk, speeds, branches, mode_labels, tol, max_iter, method, client=None, n_workers=None):
     """Follow the branches over the speeds, find the onsets, and wrap the table (any p-k solver)."""
-    rows = _solve_speeds(pk, speeds, branches, tol, max_iter)
+    with dask_client(client, n_workers, where="in_wind") as active:
+        if active is None:
+            rows = _solve_speeds(pk, speeds, branches, tol, max_iter)
+        else:
+            pool = Pool(active, pk)
+            rows = _solve_speeds_pool(pool, pk, speeds, branches, tol, max_iter)
+            pool.release()
     labels = [mode_labels[r] for r in branches.index]
     table = _table(rows, labels, pk.B_ref)
     converged = {(k, U): (lam, vec) for k in range(len(labels)) for U, lam, vec in branches.history[k][1:]}

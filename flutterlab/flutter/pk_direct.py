@@ -135,13 +135,15 @@ def _rayleigh_pairs(damping, n_modes_for_damping, omega):
 
 
 def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", n_modes_for_damping=2,
-                   n_branches=DEFAULT_BRANCHES, tol=PK_TOLERANCE, max_iter=DIRECT_ITERATIONS):
+                   n_branches=DEFAULT_BRANCHES, tol=PK_TOLERANCE, max_iter=DIRECT_ITERATIONS, client=None,
+                   n_workers=None):
     """In-wind frequencies and damping of a :class:`flutterlab.fem.Model` by the p-k method, full order.
 
     The ``n_branches`` lowest natural modes are followed as branches (each labelled by its mode);
     ``damping`` and ``n_modes_for_damping`` as for :func:`direct` (Rayleigh).  Returns the table of
     :func:`in_wind` (same columns and ``.attrs``; ``method`` "p-k direct"), whose onset agrees with
-    :func:`direct`'s where both find flutter.
+    :func:`direct`'s where both find flutter.  ``client``: the branches on a cluster's workers, the
+    assembled matrices sent once, as :func:`in_wind` (the table is the serial one bitwise).
     """
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
@@ -157,4 +159,4 @@ def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consi
     xi = a0 / (2 * modes.omega) + a1 * modes.omega / 2
     pk = _DirectPK(asm, terms, rho, (a0, a1))
     branches = _Branches(modes.omega[:n_branches], xi[:n_branches], modes.shapes[:, :n_branches])
-    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k direct")
+    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k direct", client, n_workers)
