@@ -6,7 +6,12 @@ they pass offline and under ``unshare -n``.  The real-cluster test starts ``dask
 work and checks the result is complete and the serial one; it is skipped where loopback is down.
 """
 
+import os
+import socket
+import subprocess
 import sys
+import threading
+import time
 import warnings
 from pathlib import Path
 
@@ -20,6 +25,7 @@ from flutterlab.fem import read_model
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.flutter import direct, in_wind, in_wind_direct
 from flutterlab.modes import Modes
+from flutterlab.uncertainty import FlutterAnalysis, monte_carlo, point_std
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 CANTILEVER = DATA / "models" / "cantilever_airfoil.json"
@@ -122,3 +128,100 @@ def test_in_wind_on_dask_is_the_serial_table(inproc):
     serial = in_wind(modes, speeds, rho=1.22, damping=0.003)
     assert serial.attrs["critical"] is not None
     assert_same_table(serial, in_wind(modes, speeds, rho=1.22, damping=0.003, client=inproc), exact=False)
+
+
+# ------------------------------------------------------------------ a real cluster on 127.0.0.1
+
+LOOPBACK = "127.0.0.1"
+DASK = Path(sys.executable).with_name("dask")
+
+
+def _free_ports(count):
+    """Ports free on 127.0.0.1 now (bound to port 0, then released); skip where loopback is down."""
+    sockets = []
+    try:
+        for _ in range(count):
+            s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            s.bind((LOOPBACK, 0))
+            sockets.append(s)
+        return [s.getsockname()[1] for s in sockets]
+    except OSError as error:
+        pytest.skip(f"no loopback network ({error})")
+    finally:
+        for s in sockets:
+            s.close()
+
+
+@pytest.fixture
+def real_cluster(tmp_path):
+    """``dask scheduler`` and two ``dask worker --nthreads 1`` processes (no nanny: a killed worker
+    stays dead), all bound to 127.0.0.1; yields (client, {worker address: process}).  Every
+    process is terminated afterwards, whatever happened."""
+    distributed = pytest.importorskip("distributed")
+    if not DASK.exists():
+        pytest.skip("no dask command next to this Python")
+    port, *worker_ports = _free_ports(3)
+    address = f"tcp://{LOOPBACK}:{port}"
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    log = open(tmp_path / "cluster.log", "w")
+    processes = []
+    try:
+        processes.append(subprocess.Popen([str(DASK), "scheduler", "--host", LOOPBACK, "--port", str(port),
+                                           "--no-dashboard"], env=env, stdout=log, stderr=subprocess.STDOUT))
+        workers = {}
+        for worker_port in worker_ports:
+            process = subprocess.Popen([str(DASK), "worker", address, "--nthreads", "1", "--host", LOOPBACK,
+                                        "--worker-port", str(worker_port), "--no-nanny", "--no-dashboard",
+                                        "--death-timeout", "60"],
+                                       env=env, stdout=log, stderr=subprocess.STDOUT)
+            processes.append(process)
+            workers[f"tcp://{LOOPBACK}:{worker_port}"] = process
+        with distributed.Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=30)
+            yield client, workers
+    finally:
+        for process in reversed(processes):
+            process.terminate()
+        for process in processes:
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        log.close()
+
+
+def _kill_a_busy_worker(client, workers, prefix, timeout=60.0):
+    """Once a first task named ``prefix...`` has finished, kill a worker that is running another."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        done = any(str(key).startswith(prefix) for keys in client.has_what().values() for key in keys)
+        busy = [w for w, keys in client.processing().items() if any(str(k).startswith(prefix) for k in keys)]
+        if done and busy:
+            workers[busy[0]].kill()
+            return busy[0]
+        time.sleep(0.02)
+    return None
+
+
+def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, real_cluster):
+    client, workers = real_cluster
+    # a direct sweep, dense, on both workers
+    assert_same_result(direct(model, solver="dense"), direct(model, solver="dense", client=client))
+    # a Monte Carlo study
+    d = FlutterDerivatives.from_csv(BB3)
+    analysis = FlutterAnalysis(Modes.from_json(FULL_BRIDGE, d), rho=1.22, damping=0.003)
+    std = point_std(d, cov=0.05)
+    serial = monte_carlo(analysis, d, std, 8, seed=3, client="serial", progress=False)
+    on_cluster = monte_carlo(analysis, d, std, 8, seed=3, client=client, progress=False)
+    np.testing.assert_array_equal(serial.samples["U"].to_numpy(), on_cluster.samples["U"].to_numpy())
+    # the sparse sweep (Arnoldi at 48 DOFs: about 0.5 s per block), one worker killed in the middle
+    reference = direct(model, solver="sparse")
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=direct(model, solver="sparse", client=client)))
+    thread.start()
+    killed = _kill_a_busy_worker(client, workers, "flutterlab-sweep")
+    thread.join(timeout=120)
+    assert killed is not None, "no task was running when the first one finished"
+    assert workers[killed].poll() is not None and len(client.nthreads()) == 1
+    assert_same_result(reference, outcome["result"])  # complete: Dask re-ran the lost block elsewhere
