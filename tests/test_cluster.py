@@ -1,0 +1,227 @@
+"""The solves of an analysis on Dask (flutterlab.cluster): the serial results, bitwise.
+
+Most tests use an in-process LocalCluster (``processes=False``: inproc transport, no TCP), so that
+they pass offline and under ``unshare -n``.  The real-cluster test starts ``dask scheduler`` and two
+``dask worker`` processes on 127.0.0.1 (and nothing else), kills one worker in the middle of the
+work and checks the result is complete and the serial one; it is skipped where loopback is down.
+"""
+
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flutterlab import cluster
+from flutterlab.errors import AnalysisInputError
+from flutterlab.fem import read_model
+from flutterlab.derivatives import FlutterDerivatives
+from flutterlab.flutter import direct, in_wind, in_wind_direct
+from flutterlab.modes import Modes
+from flutterlab.uncertainty import FlutterAnalysis, monte_carlo, point_std
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+CANTILEVER = DATA / "models" / "cantilever_airfoil.json"
+FULL_BRIDGE = DATA / "modes" / "full_bridge_modes.json"
+BB3 = DATA / "derivatives" / "bb3_derivatives.csv"
+direct_module = sys.modules["flutterlab.flutter.direct"]
+
+
+@pytest.fixture(scope="module")
+def model():
+    return read_model(CANTILEVER)
+
+
+@pytest.fixture(scope="module")
+def inproc():
+    distributed = pytest.importorskip("distributed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "no IP address for 8.8.8.8" without a network
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                      dashboard_address=None) as local, distributed.Client(local) as c:
+            yield c
+
+
+@pytest.fixture
+def project_small_models(monkeypatch):
+    """The projected path serves models from PROJECTED_DOF up; the 48-DOF cantilever goes its way
+    too.  The choice is made when the problem is built and travels with it to the workers."""
+    monkeypatch.setattr(direct_module, "PROJECTED_DOF", 0)
+
+
+def assert_same_result(a, b):
+    """Bitwise: the same roots on every branch, the same onsets after refinement."""
+    pd.testing.assert_frame_equal(a.branches, b.branches, check_exact=True)
+    pd.testing.assert_frame_equal(a.onsets, b.onsets, check_exact=True)
+    assert a.critical.U == b.critical.U and a.critical.omega == b.critical.omega
+    np.testing.assert_array_equal(a.critical.vector, b.critical.vector)
+    assert a.problem.counts == b.problem.counts
+
+
+def test_the_direct_sweep_on_dask_is_the_serial_one_dense(model, inproc):
+    serial = direct(model, solver="dense")
+    assert_same_result(serial, direct(model, solver="dense", client=inproc))
+
+
+def test_the_direct_sweep_on_dask_is_the_serial_one_projected(model, inproc, project_small_models):
+    serial = direct(model, solver="sparse")
+    assert serial.problem.counts["projected"] > 0
+    assert_same_result(serial, direct(model, solver="sparse", client=inproc))
+
+
+def test_a_block_depends_on_nothing_solved_before(model, project_small_models):
+    """The warm start stays inside a block: solving a block again, after others, gives the same."""
+    problem = direct_module.direct_problem(model, solver="sparse")[0]
+    K = np.geomspace(0.2, 2.0, 3 * direct_module.BLOCK_K)
+    first, counts = problem.solve_block(K[:direct_module.BLOCK_K])
+    problem.solve_block(K[direct_module.BLOCK_K:])
+    again, counts_again = problem.solve_block(K[:direct_module.BLOCK_K])
+    np.testing.assert_array_equal(first.lam, again.lam)
+    assert counts == counts_again and problem.counts["projected"] == 0  # solve_block changes nothing
+
+
+def test_one_way_to_get_a_client():
+    with cluster.dask_client(None) as c:
+        assert c is None
+    with cluster.dask_client("serial", default="active") as c:
+        assert c is None
+    with pytest.raises(AnalysisInputError, match="client must be"):
+        with cluster.dask_client("parallel", where="direct"):
+            pass
+    pool = cluster.Pool(None, 10)
+    assert pool.map(lambda shared, item: shared + item, [1, 2]) == [11, 12] and pool.workers == 1
+
+
+def assert_same_table(a, b, exact=True):
+    """Bitwise, or (the modal p-k, whose serial path solves the branches of a speed as one batch)
+    each root within 1e-12 of |lambda|: far inside the p-k tolerance of 1e-11."""
+    if exact:
+        pd.testing.assert_frame_equal(a, b, check_exact=True)
+        assert a.attrs["onsets"] == b.attrs["onsets"]
+        assert a.attrs["critical"].U == b.attrs["critical"].U
+        return
+    assert a["converged"].tolist() == b["converged"].tolist() and a["branch"].tolist() == b["branch"].tolist()
+    scale = np.nanmax(np.hypot(a["sigma"], a["omega"]))
+    for column in ("sigma", "omega"):
+        np.testing.assert_allclose(b[column], a[column], rtol=0, atol=1e-12 * scale, equal_nan=True)
+    assert len(a.attrs["onsets"]) == len(b.attrs["onsets"])
+    assert b.attrs["critical"].U == pytest.approx(a.attrs["critical"].U, rel=1e-10)
+
+
+def test_in_wind_direct_on_dask_is_the_serial_table(model, inproc):
+    speeds = np.arange(60.0, 120.01, 10.0)
+    serial = in_wind_direct(model, speeds, rho=1.25, n_branches=4)
+    assert serial.attrs["critical"] is not None
+    assert_same_table(serial, in_wind_direct(model, speeds, rho=1.25, n_branches=4, client=inproc))
+
+
+def test_in_wind_on_dask_is_the_serial_table(inproc):
+    modes = Modes.from_json(FULL_BRIDGE, FlutterDerivatives.from_csv(BB3))
+    speeds = np.arange(10.0, 72.01, 2.0)
+    serial = in_wind(modes, speeds, rho=1.22, damping=0.003)
+    assert serial.attrs["critical"] is not None
+    assert_same_table(serial, in_wind(modes, speeds, rho=1.22, damping=0.003, client=inproc), exact=False)
+
+
+# ------------------------------------------------------------------ a real cluster on 127.0.0.1
+
+LOOPBACK = "127.0.0.1"
+DASK = Path(sys.executable).with_name("dask")
+
+
+def _free_ports(count):
+    """Ports free on 127.0.0.1 now (bound to port 0, then released); skip where loopback is down."""
+    sockets = []
+    try:
+        for _ in range(count):
+            s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            s.bind((LOOPBACK, 0))
+            sockets.append(s)
+        return [s.getsockname()[1] for s in sockets]
+    except OSError as error:
+        pytest.skip(f"no loopback network ({error})")
+    finally:
+        for s in sockets:
+            s.close()
+
+
+@pytest.fixture
+def real_cluster(tmp_path):
+    """``dask scheduler`` and two ``dask worker --nthreads 1`` processes (no nanny: a killed worker
+    stays dead), all bound to 127.0.0.1; yields (client, {worker address: process}).  Every
+    process is terminated afterwards, whatever happened."""
+    distributed = pytest.importorskip("distributed")
+    if not DASK.exists():
+        pytest.skip("no dask command next to this Python")
+    port, *worker_ports = _free_ports(3)
+    address = f"tcp://{LOOPBACK}:{port}"
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    log = open(tmp_path / "cluster.log", "w")
+    processes = []
+    try:
+        processes.append(subprocess.Popen([str(DASK), "scheduler", "--host", LOOPBACK, "--port", str(port),
+                                           "--no-dashboard"], env=env, stdout=log, stderr=subprocess.STDOUT))
+        workers = {}
+        for worker_port in worker_ports:
+            process = subprocess.Popen([str(DASK), "worker", address, "--nthreads", "1", "--host", LOOPBACK,
+                                        "--worker-port", str(worker_port), "--no-nanny", "--no-dashboard",
+                                        "--death-timeout", "60"],
+                                       env=env, stdout=log, stderr=subprocess.STDOUT)
+            processes.append(process)
+            workers[f"tcp://{LOOPBACK}:{worker_port}"] = process
+        with distributed.Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=30)
+            yield client, workers
+    finally:
+        for process in reversed(processes):
+            process.terminate()
+        for process in processes:
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        log.close()
+
+
+def _kill_a_busy_worker(client, workers, prefix, timeout=60.0):
+    """Once a first task named ``prefix...`` has finished, kill a worker that is running another."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        done = any(str(key).startswith(prefix) for keys in client.has_what().values() for key in keys)
+        busy = [w for w, keys in client.processing().items() if any(str(k).startswith(prefix) for k in keys)]
+        if done and busy:
+            workers[busy[0]].kill()
+            return busy[0]
+        time.sleep(0.02)
+    return None
+
+
+def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, real_cluster):
+    client, workers = real_cluster
+    # a direct sweep, dense, on both workers
+    assert_same_result(direct(model, solver="dense"), direct(model, solver="dense", client=client))
+    # a Monte Carlo study
+    d = FlutterDerivatives.from_csv(BB3)
+    analysis = FlutterAnalysis(Modes.from_json(FULL_BRIDGE, d), rho=1.22, damping=0.003)
+    std = point_std(d, cov=0.05)
+    serial = monte_carlo(analysis, d, std, 8, seed=3, client="serial", progress=False)
+    on_cluster = monte_carlo(analysis, d, std, 8, seed=3, client=client, progress=False)
+    np.testing.assert_array_equal(serial.samples["U"].to_numpy(), on_cluster.samples["U"].to_numpy())
+    # the sparse sweep (Arnoldi at 48 DOFs: about 0.5 s per block), one worker killed in the middle
+    reference = direct(model, solver="sparse")
+    outcome = {}
+    thread = threading.Thread(target=lambda: outcome.update(result=direct(model, solver="sparse", client=client)))
+    thread.start()
+    killed = _kill_a_busy_worker(client, workers, "flutterlab-sweep")
+    thread.join(timeout=120)
+    assert killed is not None, "no task was running when the first one finished"
+    assert workers[killed].poll() is not None and len(client.nthreads()) == 1
+    assert_same_result(reference, outcome["result"])  # complete: Dask re-ran the lost block elsewhere
