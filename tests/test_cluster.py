@@ -162,7 +162,11 @@ def real_cluster(tmp_path):
         pytest.skip("no dask command next to this Python")
     port, *worker_ports = _free_ports(3)
     address = f"tcp://{LOOPBACK}:{port}"
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    # the workers' BLAS as this process's (the same threads give the same round-off): the serial
+    # reference is computed here
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", ""),
+           "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "")}
+    env = {k: v for k, v in env.items() if v != ""}
     log = open(tmp_path / "cluster.log", "w")
     processes = []
     try:
