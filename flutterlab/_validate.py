@@ -131,6 +131,24 @@ def _index(array: np.ndarray, flat: int) -> str:
     return "[" + ", ".join(str(int(i)) for i in np.unravel_index(int(flat), array.shape)) + "]"
 
 
+#: Non-finite values written out in a table's cell (a reader refuses them by name).
+WRITTEN_NONFINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
+
+
+def cell_number(text: str, where: str, error, empty_means: str = "there is no value") -> float:
+    """A finite float from a CSV cell, or ``error`` naming ``where`` (file, row, column) and why not."""
+    cell = str(text).strip()
+    if cell.lower() in WRITTEN_NONFINITE:
+        raise error(f"{where}: '{cell}' written out; leave the cell empty if {empty_means}")
+    try:
+        value = float(cell)
+    except ValueError:
+        raise error(f"{where}: '{cell}' is not a number") from None
+    if not math.isfinite(value):
+        raise error(f"{where}: '{cell}' overflows (not a finite number)")
+    return value
+
+
 def read_json(path, reader: str, error, what: str):
     """``(where, data)``: the JSON file ``path`` parsed, or ``error`` saying why not.
 

@@ -40,13 +40,8 @@ def model():
 
 
 @pytest.fixture(scope="module")
-def inproc():
-    distributed = pytest.importorskip("distributed")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # "no IP address for 8.8.8.8" without a network
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                      dashboard_address=None) as local, distributed.Client(local) as c:
-            yield c
+def inproc(inprocess_client):
+    return inprocess_client
 
 
 @pytest.fixture

@@ -31,13 +31,8 @@ def bridge():
 
 
 @pytest.fixture(scope="module")
-def client():
-    distributed = pytest.importorskip("distributed")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # "no IP address for 8.8.8.8" without a network
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                      dashboard_address=None) as cluster, distributed.Client(cluster) as c:
-            yield c
+def client(inprocess_client):
+    return inprocess_client
 
 
 def _with_std_column(tmp_path, text_of_std):

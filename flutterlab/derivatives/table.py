@@ -35,7 +35,6 @@ ABSURD_VALUE = 1e6
 #: Reduced velocities U/(f B) outside this range are absurd (bridge data: about 0.5 to 100).
 URED_LIMITS = (1e-4, 1e4)
 
-_WRITTEN_NONFINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
 
 
 @dataclass(frozen=True)
@@ -132,18 +131,7 @@ def _check_header(source: str, header_label: str, header: list) -> tuple[str, li
 
 def parse_number(text: str, where: str) -> float:
     """A finite float from a cell, or a DerivativeDataError naming ``where``."""
-    cell = text.strip()
-    if cell.lower() in _WRITTEN_NONFINITE:
-        raise DerivativeDataError(
-            f"{where}: '{cell}' written out; leave the cell empty if the derivative was not measured there"
-        )
-    try:
-        value = float(cell)
-    except ValueError:
-        raise DerivativeDataError(f"{where}: '{cell}' is not a number") from None
-    if not math.isfinite(value):
-        raise DerivativeDataError(f"{where}: '{cell}' overflows (not a finite number)")
-    return value
+    return _validate.cell_number(text, where, DerivativeDataError, "the derivative was not measured there")
 
 
 def parse_derivative(text: str, where: str) -> float:

@@ -159,10 +159,4 @@ class StaticCoefficients:
 
 
 def _parse(cell, source, line, column) -> float:
-    try:
-        value = float(cell)
-    except ValueError:
-        raise WindDataError(f"{source}, {line}, column {column}: {cell!r} is not a number") from None
-    if not np.isfinite(value):
-        raise WindDataError(f"{source}, {line}, column {column}: {cell!r} is not a finite number")
-    return value
+    return _validate.cell_number(cell, f"{source}, {line}, column {column}", WindDataError)
