@@ -149,6 +149,19 @@ def cell_number(text: str, where: str, error, empty_means: str = "there is no va
     return value
 
 
+def read_text(path, reader: str, error, what: str = "a CSV file") -> tuple[str, str]:
+    """``(source, text)`` of the UTF-8 text file ``path`` (a BOM allowed), or ``error`` saying why not."""
+    source = str(file_path(path, reader, error))
+    try:
+        return source, Path(source).read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise error(f"{source}: no such file") from None
+    except IsADirectoryError:
+        raise error(f"{source}: is a directory, not {what}") from None
+    except (OSError, UnicodeDecodeError) as failure:
+        raise error(f"{source}: cannot be read as UTF-8 text ({failure})") from None
+
+
 def read_json(path, reader: str, error, what: str):
     """``(where, data)``: the JSON file ``path`` parsed, or ``error`` saying why not.
 

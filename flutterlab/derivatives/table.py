@@ -11,7 +11,6 @@ import csv
 import difflib
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -59,16 +58,7 @@ def read_csv_rows(path) -> tuple[str, tuple[str, list], list[Row]]:
 
     Returns ``(source, (header_label, header_cells), rows)``.
     """
-    path = Path(_validate.file_path(path, "FlutterDerivatives.from_csv", DerivativeDataError))
-    source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise DerivativeDataError(f"{source}: no such file") from None
-    except IsADirectoryError:
-        raise DerivativeDataError(f"{source}: is a directory, not a CSV file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DerivativeDataError(f"{source}: cannot be read as UTF-8 text ({exc})") from None
+    source, text = _validate.read_text(path, "FlutterDerivatives.from_csv", DerivativeDataError)
     header = None
     rows = []
     for number, line in enumerate(text.splitlines(), start=1):

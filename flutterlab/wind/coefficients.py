@@ -96,14 +96,7 @@ class StaticCoefficients:
         with 2 or 3 points), slopes from its derivative, per radian.  An incidence outside the
         table is an error (no extrapolation).
         """
-        path = Path(_validate.file_path(path, "StaticCoefficients.from_csv", WindDataError))
-        source = str(path)
-        try:
-            text = path.read_text(encoding="utf-8-sig")
-        except FileNotFoundError:
-            raise WindDataError(f"{source}: no such file") from None
-        except (OSError, UnicodeDecodeError) as error:
-            raise WindDataError(f"{source}: cannot be read as UTF-8 text ({error})") from None
+        source, text = _validate.read_text(path, "StaticCoefficients.from_csv", WindDataError)
         given = {"B": B, "D": D}
         header, rows = None, []
         for number, line in enumerate(text.splitlines(), start=1):
