@@ -57,7 +57,6 @@ from ..errors import AnalysisInputError
 from . import inputs
 from .analysis import ZERO_DAMPING_RATIO
 from .eigen import OSCILLATORY, OVERDAMPED_RATIO
-from .inputs import select_modes
 from .multimode import ModalProblem
 from .onset import sign_changes
 from .result import CriticalState
@@ -530,15 +529,10 @@ def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="co
     speed are solved as one batch (bitwise the same for ``in_wind_direct``'s Newton per branch; for
     the modal problem batched products may round differently, to about 1e-15).
     """
-    rho = inputs.air_density(rho)
-    aero = inputs.aero_kind(aero)
+    run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)  # checked as multimode's
     speeds = as_speeds(U)
-    modes = select_modes(modes, use)
-    omega = np.asarray(modes.omega, dtype=float)
-    xi = inputs.damping_ratios(damping, len(omega))
-    terms = inputs.aero_terms_present(modes.aero_terms(aero), "the modes' structure")
-    problem = ModalProblem(omega, modes.generalized_mass, xi, terms, float(modes.B_ref), rho)
-    pk = _PKProblem(problem, terms)
+    modes, omega, xi = run.modes, run.omega, run.xi
+    pk = _PKProblem(ModalProblem.of(run), run.terms)
     branches = _Branches(omega, xi, np.eye(len(omega)), _followed(modes, follow))
     return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k", client, n_workers)
 
