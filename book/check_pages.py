@@ -89,12 +89,13 @@ def errors_in(dom: str) -> list[str]:
     return found
 
 
-def overflowing(page: Path, profile: Path) -> list[str]:
-    """The elements of ``page`` wider than their box at 1280 px (a copy of the page with a measuring script)."""
-    probe = page.with_name(f".overflow-probe-{page.name}")
+def probed_dom(page: Path, profile: Path) -> tuple[str, list[str]]:
+    """One load of ``page`` 1280 px wide: its DOM after MathJax, and the elements wider than their box
+    (measured by a script in a copy of the page, run once MathJax has typeset it)."""
     text = page.read_text(encoding="utf-8")
     if "</body>" not in text:  # a redirect, nothing to lay out
-        return []
+        return typeset_dom(page, profile), []
+    probe = page.with_name(f".overflow-probe-{page.name}")
     head, tail = text.rsplit("</body>", 1)
     probe.write_text(head + OVERFLOW_SCRIPT + "</body>" + tail, encoding="utf-8")
     try:
@@ -103,8 +104,8 @@ def overflowing(page: Path, profile: Path) -> list[str]:
         probe.unlink()
     found = re.search(r'<pre id="flutterlab-overflow"[^>]*>(.*?)</pre>', dom, re.S)  # the theme adds attributes
     if not found:
-        return ["the overflow probe did not run within the time budget"]
-    return [f"wider than the page at {WIDTH} px: {item}" for item in json.loads(html.unescape(found.group(1)))]
+        return dom, ["the overflow probe did not run within the time budget"]
+    return dom, [f"wider than the page at {WIDTH} px: {item}" for item in json.loads(html.unescape(found.group(1)))]
 
 
 def screenshot(page: Path, target: Path, profile: Path, height: int = 6000) -> None:
@@ -133,10 +134,10 @@ def main(argv=None) -> int:
     failures = {}
     with tempfile.TemporaryDirectory() as profile:
         for page in found:
-            dom = typeset_dom(page, Path(profile))
+            dom, wide = probed_dom(page, Path(profile)) if args.overflow else (typeset_dom(page, Path(profile)), [])
             if "MathJax" in dom and "mjx-container" not in dom and "\\(" in dom:
                 failures[page] = ["MathJax did not typeset the page within the time budget"]
-            errors = errors_in(dom) + (overflowing(page, Path(profile)) if args.overflow else [])
+            errors = errors_in(dom) + wide
             if errors:
                 failures.setdefault(page, []).extend(errors)
             if args.screenshots:
