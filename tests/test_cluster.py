@@ -139,6 +139,10 @@ def _free_ports(count):
             s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
             s.bind((LOOPBACK, 0))
             sockets.append(s)
+        # binding succeeds on a loopback that is down (unshare -n): a connection tells
+        sockets[0].listen(1)
+        with socket.create_connection((LOOPBACK, sockets[0].getsockname()[1]), timeout=5):
+            pass
         return [s.getsockname()[1] for s in sockets]
     except OSError as error:
         pytest.skip(f"no loopback network ({error})")
