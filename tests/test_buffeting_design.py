@@ -9,6 +9,8 @@
 import numpy as np
 import pytest
 
+from flutterlab import paper
+
 from flutterlab import FlutterDerivatives, Modes, in_wind, multimode
 from flutterlab.buffeting import design_summary
 from flutterlab.errors import AnalysisInputError
@@ -31,7 +33,8 @@ def test_margin_is_the_k_sweep_flutter_speed_over_the_reference(flat_plate, summ
     assert summary.U_f == pytest.approx(U_f, rel=1e-6)
     assert summary.margin == pytest.approx(U_f / 50.0, rel=1e-6) and summary.met
     assert summary.flutter_mode == "T-1"
-    assert summary.U_f == pytest.approx(77.45, rel=5e-3)      # the benchmark's published flat-plate onset
+    # the benchmark's published flat-plate onset (data/benchmark/iabse_tg31_flutter.csv)
+    assert summary.U_f == pytest.approx(paper.iabse.published_flutter_speed("11a"), rel=5e-3)
     assert not design_summary(flat_plate, 50.0, factor=1.6).met
     zero = summary.crossings[summary.crossings["threshold"] == 0.0]
     assert list(zero["mode"]) == ["T-1"] and zero["U"].iloc[0] == pytest.approx(summary.U_f, rel=1e-9)
