@@ -99,8 +99,10 @@ def local_cluster(n_workers=None, **options):
     from distributed import LocalCluster
 
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **WORKER_MALLOC}
+    # no dashboard; the scheduler's HTTP server (health checks) on a free port of the loopback, not on
+    # 8787, which a second cluster on the machine would find taken
     settings = {"n_workers": n_workers, "threads_per_worker": 1, "processes": True, "dashboard_address": None,
-                **options}
+                "scheduler_kwargs": {"dashboard_address": "127.0.0.1:0"}, **options}
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
         return LocalCluster(**settings)
 

@@ -358,3 +358,19 @@ def test_the_three_span_direct_onset_is_its_30_mode_analysis_at_reduced_damping(
     assert d.mode == proxy.mode
     assert d.U == pytest.approx(proxy.U, rel=1e-5) and d.omega == pytest.approx(proxy.omega, rel=1e-5)
     assert d.U < 50.0
+
+
+@pytest.mark.parametrize("n_K", [1, 7, 8, 9, 41, 44])
+def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
+    """The blocks (the tasks of a cluster, the same serially) cover the grid in order, hold at most
+    BLOCK_K each, are as few as that allows, and differ in size by one K at most: no round of a
+    cluster waits for one worker's full block while the others solve a block of one K."""
+    from flutterlab.flutter.direct import BLOCK_K, direct_problem
+
+    problem, _ = direct_problem(model, solver="sparse", n_branches=2)
+    K = np.geomspace(0.1, 2.0, n_K)
+    blocks = problem.blocks(K)
+    np.testing.assert_array_equal(np.concatenate(blocks), K)
+    sizes = [len(b) for b in blocks]
+    assert max(sizes) <= BLOCK_K and len(blocks) == -(-n_K // BLOCK_K)
+    assert max(sizes) - min(sizes) <= 1

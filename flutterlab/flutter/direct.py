@@ -160,11 +160,18 @@ class DirectProblem:
             self.counts[name] += count
 
     def blocks(self, K) -> list:
-        """The K of a sweep cut into the blocks :meth:`solve_block` solves: BLOCK_K consecutive K
-        (fewer when memory limits the dense stack), each a task on a cluster, the same serially."""
+        """The K of a sweep cut into the blocks :meth:`solve_block` solves, each a task on a cluster,
+        the same serially: as few blocks of consecutive K as hold at most BLOCK_K each (fewer when
+        memory limits the dense stack), their sizes differing by one at most.
+
+        Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
+        the sweep waits for the last: the 41 K of the default grid as 8, 8, 8, 8, 8 and 1 K took three
+        rounds of 8 K on two workers, as 7, 7, 7, 7, 7 and 6 K they take three rounds of 7.  The cut
+        depends on the number of K only, never on the workers, so the roots stay the serial ones.
+        """
         K = np.asarray(K, dtype=float)
         size = min(self.chunk, BLOCK_K)
-        return [K[start:start + size] for start in range(0, len(K), size)]
+        return list(np.array_split(K, -(-len(K) // size))) if len(K) else []
 
     def solve_block(self, K) -> tuple[Eigen, dict]:
         """``(Eigen, counts)``: the followed roots at each K of the block, and how they were solved.
