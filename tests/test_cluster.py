@@ -71,6 +71,17 @@ def test_the_direct_sweep_on_dask_is_the_serial_one_projected(model, inproc, pro
     assert_same_result(serial, direct(model, solver="sparse", client=inproc))
 
 
+def test_the_crossings_are_refined_on_the_workers(model, inproc):
+    """Step 5 of the analysis (the refinement of every crossing, a Newton continuation each) is one
+    task per crossing on the cluster, not a serial loop where direct() was called."""
+    from distributed import get_task_stream
+
+    with get_task_stream(inproc) as stream:
+        result = direct(model, solver="dense", client=inproc)
+    refined = [task for task in stream.data if task["key"].startswith("flutterlab-crossing")]
+    assert len(refined) == len(result.onsets) > 0
+
+
 def test_a_block_depends_on_nothing_solved_before(model, project_small_models):
     """The warm start stays inside a block: solving a block again, after others, gives the same."""
     problem = direct_module.direct_problem(model, solver="sparse")[0]

@@ -101,3 +101,20 @@ def test_a_quick_sweep_draws_no_bar_on_a_terminal(small_direct_problem, monkeypa
     monkeypatch.setattr(eigen_module, "PROGRESS_DELAY", 3600.0)
     sweep(problem, np.array([0.2, 0.5, 1.0]), chunk=1)
     assert stderr.getvalue() == ""
+
+
+def test_newton_gives_the_same_bits_from_a_strided_start_as_from_a_contiguous_one():
+    """A branch's vector at a grid point is a column of the tracked stack (a strided view) where the
+    analysis runs, and a contiguous copy on a cluster's worker: the refined root must not depend on
+    which (BLAS sums a strided dot product in another order), or a crossing refined on a worker would
+    differ from the serial one in its last bits."""
+    mass, damping, stiffness = random_pencil(300, 4)
+    lam, delta = solve_companion(mass[None], damping, stiffness, n_keep=5)
+    tracked = np.repeat(delta[0][:, :, None] + 1e-4 * np.cos(np.arange(300))[:, None, None], 7, axis=2)
+    start = tracked[:, 2, 3]  # as the tracking's vectors[j][:, b]: strided by 7 * 5 elements
+    assert not start.flags.c_contiguous
+    guess = lam[0, 2] * (1 + 1e-4)
+    from_view = newton_eigenpair(mass, damping, stiffness, guess, start)
+    from_copy = newton_eigenpair(mass, damping, stiffness, guess, np.array(start, order="C"))
+    assert from_view[0] == from_copy[0]
+    np.testing.assert_array_equal(from_view[1], from_copy[1])

@@ -75,16 +75,24 @@ def solve_grid(problem, K, refine_grid: bool, pool=None):
     return tracked
 
 
+def _refined(problem, crossing):
+    return refine(crossing, problem, problem.B_ref)
+
+
 def run(problem, K, refine_grid: bool, names_of, pool=None):
     """Solve, track, find and refine every crossing. ``names_of(tracked)`` names the branches.
 
     ``pool`` (a :class:`flutterlab.cluster.Pool` holding ``problem``, or None): where the sweeps'
-    blocks of K are solved (steps 1 and 3's re-solves); the tracking, the continuation points and
-    the refinement of the crossings (a few sparse LUs each) run here.
+    blocks of K are solved (steps 1 and 3's re-solves) and the crossings refined (step 5, one task
+    each); the tracking and the continuation points run here.
     Returns a :class:`.result.SolvedRun` for the solvers to report (:func:`.result.reported`).
     """
     tracked = solve_grid(problem, K, refine_grid, pool)
-    crossings = [refine(c, problem, problem.B_ref) for c in interpolated_crossings(tracked, problem.B_ref)]
+    found = interpolated_crossings(tracked, problem.B_ref)
+    if pool is None:
+        crossings = [refine(c, problem, problem.B_ref) for c in found]
+    else:
+        crossings = pool.map(_refined, found, name="flutterlab-crossing")
     names = names_of(tracked)
     critical = critical_state(crossings, names)
     K_searched = (float(tracked.K[0]), float(tracked.K[-1]))

@@ -283,13 +283,14 @@ def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consiste
     or "local" (a LocalCluster of ``n_workers`` worker processes for this call).  The problem --
     the model's assembled matrices, natural modes and strategies -- is built here, sent to every
     worker once and kept there; each task solves one block of K (:meth:`DirectProblem.blocks`:
-    BLOCK_K consecutive K; the sparse solver's warm start never crosses a block) and
-    returns its roots and vectors.  Tracking is a serial pass over the returned roots here (about
-    1 % of the sweep); the re-solves where the tracking lost confidence are sweeps, on the workers
-    again; the continuation points and the refinement of the crossings are Newton steps of a few
-    sparse LUs each, run here where the problem already is (a few per cent of the run; shipping
-    them would cost more than they take).  The results are the serial ones bitwise: the same
-    blocks solved by the same code.
+    at most BLOCK_K consecutive K, of even sizes; the sparse solver's warm start never crosses a
+    block) and returns its roots and vectors.  Tracking is a serial pass over the returned roots
+    here (about 1 % of the sweep); the re-solves where the tracking lost confidence are sweeps, on
+    the workers again; the refinement of the crossings is one task per crossing on the workers (a
+    Newton continuation of one eigenpair, from the interval's two ends, which travel with the
+    task); the continuation points where a damping may touch zero unseen (a few Newton steps, each
+    depending on the last) run here.  The results are the serial ones bitwise: the same blocks and
+    crossings solved by the same code from the same contiguous data.
 
     ``progress``: a tqdm bar over the serial K sweep on a terminal, once the sweep has run
     :data:`.eigen.PROGRESS_DELAY` seconds (False: never; ``flutterlab flutter --quiet``).

@@ -268,7 +268,10 @@ def newton_eigenpair(mass, damping, stiffness, lam, vector):
     ``(lambda, x)`` with ``x`` of unit 2-norm, or None when it does not converge to a
     residual below :data:`.sparse.RESIDUAL_TOLERANCE`.
     """
-    v = np.asarray(vector, dtype=complex)
+    # a contiguous copy: a column of the tracked vectors is a strided view, and BLAS sums a strided
+    # dot product in another order than a contiguous one, so the refined root would depend on where
+    # its start came from (serially a view, on a cluster's worker a copy) by a few units of round-off
+    v = np.ascontiguousarray(vector, dtype=complex)
     norm = v.conj() @ v
     if not (np.isfinite(norm) and abs(norm) > 0):
         return None
