@@ -145,25 +145,26 @@ def is_benchmark_input(modes, step, rho, damping) -> bool:
 #: Step 11a with the benchmark's flat plate, Theodorsen without the apparent inertia K^2/32 in A3*
 #: (``FlutterDerivatives.theodorsen(apparent_inertia=False)``: its published impedance matrix is that form's,
 #: tests/test_iabse_flat_plate_inputs.py); with the full form the torsional frequencies were all 0.56-0.66 % low.
-#: The differences in units of the last printed decimal (p-k of flutterlab; the independent 2-DOF p-k of
-#: tests/test_flutter_pk.py gives the same to 1e-9) are in the reasons.
+#: The reasons hold no computed value, which would go stale: tests/test_flutter_pk.py prints each published value
+#: beside flutterlab's and their difference in units of the last printed decimal (its independent 2-DOF p-k gives
+#: flutterlab's to 1e-9).
 IN_WIND_KNOWN_MISSES = {
-    ("11a", 15, "T-1", "f_Hz"): "0.2759 against 0.279 (-3.1 units): the published value lies above the still-air "
+    ("11a", 15, "T-1", "f_Hz"): "the published value lies above the still-air "
                                 "0.278 Hz and is not the torsional resonance of the benchmark's own 15 m/s spectrum, whose "
-                                "ordinate at 0.278 Hz places it at 0.2759 Hz (tests/test_iabse_flat_plate_inputs.py)",
-    ("11a", 15, "T-1", "damping_ratio"): "0.00971 against 0.0096 (+1.1 units): unexplained",
-    ("11a", 45, "T-1", "f_Hz"): "0.25602 against 0.2561 (-0.8 units): unexplained",
-    ("11a", 45, "T-1", "damping_ratio"): "0.03115 against 0.0309 (+2.5 units): unexplained",
-    ("11a", 60, "T-1", "f_Hz"): "0.23381 against 0.2340 (-1.9 units): unexplained",
-    ("11a", 60, "T-1", "damping_ratio"): "0.04260 against 0.0418 (+8.0 units): unexplained",
-    ("11a", 75, "T-1", "f_Hz"): "0.19969 against 0.1994 (+2.9 units), 3 % below the flutter speed: unexplained",
-    ("11a", 75, "T-1", "damping_ratio"): "0.01594 against 0.0148 (+11 units), 3 % below the flutter speed, where the "
-                                         "damping falls steeply with U (-0.0056 per m/s): unexplained",
-    ("11a", 15, "V-1", "damping_ratio"): "0.039952 against 0.0399 (+0.52 units): just outside the rounding",
-    ("11a", 45, "V-1", "f_Hz"): "0.10101 against 0.1014 (-3.9 units), a heavily damped branch (17 %): unexplained",
-    ("11a", 45, "V-1", "damping_ratio"): "0.16793 against 0.1689 (-9.7 units): unexplained",
-    ("11a", 60, "V-1", "f_Hz"): "0.10171 against 0.1027 (-9.9 units), damping 30 %: unexplained",
-    ("11a", 60, "V-1", "damping_ratio"): "0.30089 against 0.3034 (-25 units): unexplained",
+                                "ordinate at 0.278 Hz places it below the still-air value (tests/test_iabse_flat_plate_inputs.py)",
+    ("11a", 15, "T-1", "damping_ratio"): "unexplained",
+    ("11a", 45, "T-1", "f_Hz"): "unexplained",
+    ("11a", 45, "T-1", "damping_ratio"): "unexplained",
+    ("11a", 60, "T-1", "f_Hz"): "unexplained",
+    ("11a", 60, "T-1", "damping_ratio"): "unexplained",
+    ("11a", 75, "T-1", "f_Hz"): "3 % below the flutter speed: unexplained",
+    ("11a", 75, "T-1", "damping_ratio"): "3 % below the flutter speed, where the "
+                                         "damping falls steeply with U: unexplained",
+    ("11a", 15, "V-1", "damping_ratio"): "just outside the rounding",
+    ("11a", 45, "V-1", "f_Hz"): "a heavily damped branch (17 %): unexplained",
+    ("11a", 45, "V-1", "damping_ratio"): "unexplained",
+    ("11a", 60, "V-1", "f_Hz"): "damping 30 %: unexplained",
+    ("11a", 60, "V-1", "damping_ratio"): "unexplained",
     ("11a", 75, "V-1", "f_Hz"): "not comparable: the heave branch at 75 m/s is the end of a p-k fixed point that "
                                 "disappears at 75.1 m/s, nearly a double root, ill-conditioned (book/flutter.md)",
     ("11a", 75, "V-1", "damping_ratio"): "not comparable: as its frequency",
@@ -174,25 +175,25 @@ IN_WIND_KNOWN_MISSES = {
     ("11c", 60, "L-1", "damping_ratio"): "not comparable: as its frequency",
     ("11c", 72, "L-1", "f_Hz"): "not comparable: as at 60 m/s",
     ("11c", 72, "L-1", "damping_ratio"): "not comparable: as at 60 m/s",
-    ("11c", 45, "V-1", "damping_ratio"): "0.16240 against 0.1660 (-36 units): unexplained",
-    ("11c", 60, "V-1", "damping_ratio"): "0.28133 against 0.2879 (-66 units): unexplained",
-    ("11c", 72, "V-1", "f_Hz"): "0.09300 against 0.0933 (-3.0 units), the ill-conditioned end of a heavily damped "
+    ("11c", 45, "V-1", "damping_ratio"): "unexplained",
+    ("11c", 60, "V-1", "damping_ratio"): "unexplained",
+    ("11c", 72, "V-1", "f_Hz"): "the ill-conditioned end of a heavily damped "
                                 "branch, as for the flat plate",
-    ("11c", 72, "V-1", "damping_ratio"): "0.48370 against 0.5099 (-262 units): as its frequency",
-    ("11c", 45, "T-1", "f_Hz"): "0.24917 against 0.2488 (+3.7 units): unexplained",
-    ("11c", 45, "T-1", "damping_ratio"): "0.04165 against 0.0429 (-12.5 units): unexplained",
-    ("11c", 60, "T-1", "f_Hz"): "0.22870 against 0.2275 (+12 units): unexplained",
-    ("11c", 60, "T-1", "damping_ratio"): "0.03645 against 0.0366 (-1.5 units): unexplained",
-    ("11c", 72, "T-1", "f_Hz"): "0.20535 against 0.2049 (+4.5 units), 0.4 % below the flutter speed: unexplained",
-    ("11c", 72, "T-1", "damping_ratio"): "0.00102 against 0.0015 (-4.8 units), 0.4 % below the flutter speed, where "
+    ("11c", 72, "V-1", "damping_ratio"): "as its frequency",
+    ("11c", 45, "T-1", "f_Hz"): "unexplained",
+    ("11c", 45, "T-1", "damping_ratio"): "unexplained",
+    ("11c", 60, "T-1", "f_Hz"): "unexplained",
+    ("11c", 60, "T-1", "damping_ratio"): "unexplained",
+    ("11c", 72, "T-1", "f_Hz"): "0.4 % below the flutter speed: unexplained",
+    ("11c", 72, "T-1", "damping_ratio"): "0.4 % below the flutter speed, where "
                                          "the damping falls to zero: unexplained",
     # step 2a, the full bridge's torsional branch, printed to three decimals; BB3 table interpolated as for 11c
-    ("2a", 30, "T-S-1", "damping_ratio"): "0.01342 against 0.014 (-0.6 units): unexplained",
-    ("2a", 45, "T-S-1", "f_Hz"): "0.25474 against 0.254 (+0.7 units): unexplained",
-    ("2a", 60, "T-S-1", "f_Hz"): "0.23560 against 0.234 (+1.6 units): unexplained",
-    ("2a", 60, "T-S-1", "damping_ratio"): "0.01658 against 0.015 (+1.6 units): unexplained",
-    ("2a", 68, "T-S-1", "f_Hz"): "0.22123 against 0.220 (+1.2 units): unexplained",
-    ("2a", 68, "T-S-1", "damping_ratio"): "0.00475 against 0.004 (+0.8 units), 2.6 % below the flutter speed: unexplained",
+    ("2a", 30, "T-S-1", "damping_ratio"): "unexplained",
+    ("2a", 45, "T-S-1", "f_Hz"): "unexplained",
+    ("2a", 60, "T-S-1", "f_Hz"): "unexplained",
+    ("2a", 60, "T-S-1", "damping_ratio"): "unexplained",
+    ("2a", 68, "T-S-1", "f_Hz"): "unexplained",
+    ("2a", 68, "T-S-1", "damping_ratio"): "2.6 % below the flutter speed: unexplained",
 }
 
 
