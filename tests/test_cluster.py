@@ -71,15 +71,17 @@ def test_the_direct_sweep_on_dask_is_the_serial_one_projected(model, inproc, pro
     assert_same_result(serial, direct(model, solver="sparse", client=inproc))
 
 
-def test_the_crossings_are_refined_on_the_workers(model, inproc):
+def test_the_crossings_and_the_continuation_points_are_solved_on_the_workers(model, inproc):
     """Step 5 of the analysis (the refinement of every crossing, a Newton continuation each) is one
-    task per crossing on the cluster, not a serial loop where direct() was called."""
+    task per crossing on the cluster, and step 3's continuation points one task per branch whose
+    damping may touch zero unseen (two on the cantilever), not serial loops where direct() was called."""
     from distributed import get_task_stream
 
     with get_task_stream(inproc) as stream:
         result = direct(model, solver="dense", client=inproc)
-    refined = [task for task in stream.data if task["key"].startswith("flutterlab-crossing")]
-    assert len(refined) == len(result.onsets) > 0
+    keys = [task["key"] for task in stream.data]
+    assert len([k for k in keys if k.startswith("flutterlab-crossing")]) == len(result.onsets) > 0
+    assert len([k for k in keys if k.startswith("flutterlab-continuation")]) == 2
 
 
 def test_a_block_depends_on_nothing_solved_before(model, project_small_models):

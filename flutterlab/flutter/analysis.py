@@ -37,26 +37,54 @@ def _clean(tracked):
     return tracked
 
 
-def refine_locally(problem, tracked):
-    """Branch by branch, points where its damping may touch zero between samples (by continuation)."""
+def _branch_alone(tracked, b: int):
+    """Branch b of ``tracked`` as a tracking of its own (branch 0), its vectors a contiguous copy: what a
+    task of :func:`refine_locally` holds, serially and on a worker alike."""
+    alone = type(tracked)(tracked.K, tracked.lam[:, b:b + 1], np.ascontiguousarray(tracked.vectors[:, :, b:b + 1]),
+                          tracked.mac[:, b:b + 1], tracked.error[:, b:b + 1])
+    if b in tracked.extra:
+        alone.extra[0] = tracked.extra[b]
+    return alone
+
+
+def _local_points(problem, task):
+    """The continuation points of one branch (``task = (branch alone, scale)``): its ``extra`` after the passes."""
+    alone, scale = task
+    for _ in range(grids.REFINEMENT_PASSES):
+        K, lam, vectors, _ = alone.series(0)
+        flags = grids.near_zero_intervals(K, lam.real)
+        if not flags.any():
+            break
+        new = []
+        for K_new in grids.subdivide(K, flags):
+            j = int(np.searchsorted(K, K_new)) - 1
+            point = local_point(problem, (K[j], lam[j], vectors[j]), (K[j + 1], lam[j + 1], vectors[j + 1]), K_new)
+            if point is not None:
+                new.append((K_new,) + point)
+        if not new:
+            break
+        K_new, lam_new, x_new, err_new = (np.array(v) for v in zip(*new))
+        alone.add(0, K_new, _neutral(lam_new, err_new, scale), x_new, err_new)
+    return alone.extra.get(0)
+
+
+def refine_locally(problem, tracked, pool=None):
+    """Branch by branch, points where its damping may touch zero between samples (by continuation).
+
+    The branches are independent: each whose damping has an extremum near zero is one task (on
+    ``pool``'s workers when there is one), holding that branch alone."""
     scale = np.abs(tracked.lam).max()
+    flagged = []
     for b in range(tracked.lam.shape[1]):
-        for _ in range(grids.REFINEMENT_PASSES):
-            K, lam, vectors, _ = tracked.series(b)
-            flags = grids.near_zero_intervals(K, lam.real)
-            if not flags.any():
-                break
-            new = []
-            for K_new in grids.subdivide(K, flags):
-                j = int(np.searchsorted(K, K_new)) - 1
-                point = local_point(problem, (K[j], lam[j], vectors[j]), (K[j + 1], lam[j + 1], vectors[j + 1]),
-                                    K_new)
-                if point is not None:
-                    new.append((K_new,) + point)
-            if not new:
-                break
-            K_new, lam_new, x_new, err_new = (np.array(v) for v in zip(*new))
-            tracked.add(b, K_new, _neutral(lam_new, err_new, scale), x_new, err_new)
+        K, lam, _, _ = tracked.series(b)
+        if grids.near_zero_intervals(K, lam.real).any():
+            flagged.append(b)
+    tasks = [(_branch_alone(tracked, b), scale) for b in flagged]
+    points = ([_local_points(problem, task) for task in tasks] if pool is None
+              else pool.map(_local_points, tasks, name="flutterlab-continuation"))
+    for b, extra in zip(flagged, points):
+        if extra is not None:
+            tracked.extra[b] = extra
     return tracked
 
 
@@ -71,7 +99,7 @@ def solve_grid(problem, K, refine_grid: bool, pool=None):
             return _clean(track(type(eigen).concatenate(solved)))
 
         tracked = grids.refine_where_uncertain(tracked, solve_at)
-        tracked = refine_locally(problem, tracked)
+        tracked = refine_locally(problem, tracked, pool)
     return tracked
 
 
@@ -83,8 +111,8 @@ def run(problem, K, refine_grid: bool, names_of, pool=None):
     """Solve, track, find and refine every crossing. ``names_of(tracked)`` names the branches.
 
     ``pool`` (a :class:`flutterlab.cluster.Pool` holding ``problem``, or None): where the sweeps'
-    blocks of K are solved (steps 1 and 3's re-solves) and the crossings refined (step 5, one task
-    each); the tracking and the continuation points run here.
+    blocks of K are solved (steps 1 and 3's re-solves), the continuation points found (step 3, one
+    task per branch) and the crossings refined (step 5, one task each); the tracking runs here.
     Returns a :class:`.result.SolvedRun` for the solvers to report (:func:`.result.reported`).
     """
     tracked = solve_grid(problem, K, refine_grid, pool)

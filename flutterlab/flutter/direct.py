@@ -288,9 +288,10 @@ def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consiste
     here (about 1 % of the sweep); the re-solves where the tracking lost confidence are sweeps, on
     the workers again; the refinement of the crossings is one task per crossing on the workers (a
     Newton continuation of one eigenpair, from the interval's two ends, which travel with the
-    task); the continuation points where a damping may touch zero unseen (a few Newton steps, each
-    depending on the last) run here.  The results are the serial ones bitwise: the same blocks and
-    crossings solved by the same code from the same contiguous data.
+    task), and so are the continuation points where a damping may touch zero unseen (one task per
+    branch that has such points: they depend on the branch alone).  The results are the serial ones
+    bitwise: the same blocks, branches and crossings solved by the same code from the same contiguous
+    data.
 
     ``progress``: a tqdm bar over the serial K sweep on a terminal, once the sweep has run
     :data:`.eigen.PROGRESS_DELAY` seconds (False: never; ``flutterlab flutter --quiet``).
