@@ -37,6 +37,7 @@ from ..modes import Modes
 from . import inputs, plausibility
 from .analysis import run
 from .arnoldi import ArnoldiStrategy
+from .continuation import ContinuationStrategy
 from .dense import DenseStrategy
 from .eigen import OVERDAMPED_RATIO, Eigen
 from .inputs import SOLVERS, DirectInputs  # noqa: F401 (SOLVERS: re-export)
@@ -118,9 +119,11 @@ class DirectProblem:
         self.vector_dtype = complex if self.n < SINGLE_PRECISION_DOF else np.complex64
         # how the sparse solver's K were solved: projected or by Arnoldi, with the projected
         # path's expansions and sparse LUs in all (benchmarks and tests read them)
-        self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0}
+        self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0, "continued": 0}
         # decided here, so that it travels with the problem to a cluster's workers
         self.projecting = solver == "sparse" and self.n >= PROJECTED_DOF
+        # below PROJECTED_DOF: Newton from the K before inside a block, Arnoldi where unsafe (:mod:`.continuation`)
+        self.continuing = solver == "sparse" and not self.projecting
         if solver == "sparse":
             # sparse, never n x n dense: mass_stack gives a list of sparse matrices (see there)
             self.mass, self.damping, self.stiffness = asm.M.tocsc(), damping, asm.K.tocsc()
@@ -128,6 +131,7 @@ class DirectProblem:
                                                followed if natural_shapes is None else natural_shapes, followed,
                                                self.vector_dtype)
             self.arnoldi = ArnoldiStrategy(self.pencil, natural, self.rayleigh, self.vector_dtype)
+            self.continuation = ContinuationStrategy(self.pencil, self.arnoldi, self.vector_dtype)
             self.chunk = BLOCK_K
         if solver == "dense":
             self.dense = DenseStrategy(asm, damping, aero, self.weights, rho, self.pencil, self.vector_dtype)
@@ -177,6 +181,11 @@ class DirectProblem:
         counts = dict.fromkeys(self.counts, 0)
         if self.solver == "dense":
             return self.dense.solve(K, lam_p, self.predictor.shapes_of(y_p)), counts
+        if self.continuing:
+            shapes = np.stack([self.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(K))])
+            parts = self.continuation.solve(K, lam_p, shapes, counts)
+            return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
+                         np.stack([p[2] for p in parts])), counts
         parts, warm = [], None
         for j, k in enumerate(K):
             found = self.projected.solve(k, lam_p[j], y_p[j], warm) if self.projecting else None

@@ -1,0 +1,254 @@
+r"""The continuation strategy of the sparse direct solver below PROJECTED_DOF DOFs: per-branch Newton
+from the branch's root at the K before, Arnoldi where that is not safe.
+
+Why.  Below PROJECTED_DOF DOFs shift-invert Arnoldi (:mod:`.arnoldi`) cost about 0.09 s per K on
+the 244-DOF three-span bridge, almost all of it ARPACK's orthogonalization and restarts on 2n-vectors
+(3 shifts of about 31 roots each).  Inside a block of K (:data:`.direct.BLOCK_K`) each branch's
+root at ``K_{j-1}`` is an excellent start for its root at ``K_j``: Newton's method on the one
+eigenpair (Ruhe's nonlinear inverse iteration, :func:`newton_eigenpair`) then converges
+quadratically in about two steps, one sparse LU of ``T(lambda)`` each (about 0.5 ms at 244 DOFs)
+-- about 60 LUs per K instead of ARPACK's 12,000 reverse-communication steps per sweep.
+
+Start.  The branch's root at ``K_{j-1}`` moved by what the predictor (the reduced problem on the
+followed modes, :class:`.predictor.ModalPredictor`) says it moves:
+
+.. math::  \lambda^{(0)}_b(K_j) = \lambda_b(K_{j-1}) + \hat\lambda_b(K_j) - \hat\lambda_b(K_{j-1}),
+           \qquad x^{(0)}_b = x_b(K_{j-1}),
+
+so that only the change of the modal truncation's error over one step is left to Newton (the
+predicted columns are matched between the two K by shape first: their order is by frequency).
+
+Why it is safe.  Newton converges to *a* root near its start, and "can jump between two close
+branches" (the reason the Arnoldi search is complete).  So a K is accepted only if every branch
+passes each of these checks, and solved by :class:`.arnoldi.ArnoldiStrategy` otherwise (as is the
+first K of every block, which has no K before it inside the block: blocks never depend on each
+other, so the results are bitwise the same on a cluster):
+
+- Newton converged (quadratically, :data:`NEWTON_ITERATIONS` steps at most) to a finite pair;
+- the root moved from its start by less than :data:`MOVE` of the distance from that start to the
+  nearest other start (a followed branch, its mirror root, a natural root not followed) and by
+  less than :data:`MAX_MOVE` ``|lambda|``: a root found far from its start belongs to another branch;
+- the shape correlates with its start: ``MAC(x_b, x^{(0)}_b) >= CONTINUATION_MAC``;
+- no two branches found the same root (MAC between two found shapes above :data:`DISTINCT_MAC`
+  or eigenvalues equal to DISTINCT relative);
+- the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
+  (:func:`.matching.select_continuing` among them gives the identity);
+- the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
+
+Every accepted root then passes :func:`.roots.checked_roots` (the error estimate
+:func:`.sparse.error_estimate` from its own residual; polished where its damping's sign is not
+resolved), as the Arnoldi strategy's do.
+
+``T(lambda)`` and ``T'(lambda) x`` are assembled from the pencil's value arrays on one pattern
+(:class:`.sparse.SparsePencil`): no sparse additions or conversions in the Newton loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .eigen import NEWTON_TOLERANCE, STAGNATION
+from .matching import select_continuing
+from .roots import checked_roots
+from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
+
+#: Newton steps per branch before the K goes to Arnoldi (from a good start it needs two or three).
+NEWTON_ITERATIONS = 8
+#: A root may move from its start by this fraction of the distance to the nearest other start
+#: (beyond half of it, it is nearer another root's start than its own) ...
+MOVE = 0.5
+#: ... and by no more than this fraction of its modulus (the starts' errors on the three-span
+#: bridge are below 1e-2 where the predictor follows the branch).
+MAX_MOVE = 0.05
+#: A continued shape must correlate with its start (MAC) by this much ...
+CONTINUATION_MAC = 0.9
+#: Two branches' roots closer than this (relative) are one root found twice.  Not their shapes'
+#: MAC: distinct branches' shapes reach a (Euclidean) MAC of 0.9 on the three-span bridge (mixed
+#: translations and rotations); one root found twice agrees to about 1e-13.
+DISTINCT = 1e-9
+#: The predicted branches at two consecutive K are matched by shape; below this MAC the order of
+#: the predictions is ambiguous and the K goes to Arnoldi.
+PREDICTED_MAC = 0.9
+
+#: SuperLU without its column ordering (COLAMD) and equilibration: on these small banded matrices
+#: those are most of its time (measured at 244 DOFs: 0.20 against 0.59 ms per LU; 964 DOFs 0.82
+#: against 2.4 ms), while the model's node numbering keeps the fill within 10-40 % of COLAMD's.
+#: Partial pivoting is kept, and every root's residual is checked anyway.
+SUPERLU_OPTIONS = {"permc_spec": "NATURAL", "options": {"Equil": False}}
+
+
+class PencilNewton:
+    """Newton's method on one eigenpair of ``T(lambda) = lambda^2 Mt + lambda C + K_s`` at one K,
+    assembled from the pencil's value arrays (:class:`.sparse.SparsePencil`).
+
+    ``mass_values``: those of ``Mt = M + A_ae(K)`` on the pattern; ``mats``: the csc matrices
+    ``(Mt, C, K_s)`` for the products.
+    """
+
+    def __init__(self, pencil, mass_values, mats):
+        self.pencil, self.mass_values = pencil, mass_values
+        self.mt, self.c, _ = mats
+        self.factorizations = 0
+
+    def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE):
+        r"""``(lambda, x, steps)`` near ``(lam, vector)``, ``x`` of unit 2-norm, or None.
+
+        Ruhe's iteration as :func:`.eigen.newton_eigenpair`: ``T(lambda_k) u = T'(lambda_k) x_k``,
+        ``lambda_{k+1} = lambda_k - 1 / v^H u``, ``x_{k+1} = u / v^H u`` with ``v^H x_k = 1``
+        (``v`` the start).  It stops when a step falls below ``tolerance |lambda|`` or, once the
+        steps fall quadratically (``|s_k| < |s_{k-1}| / 10``), when the next step predicted from
+        them, ``|s_k|^3 / |s_{k-1}|^2`` (``e_{k+1} = c e_k^2`` with ``c = |s_k| / |s_{k-1}|^2``),
+        is below that: the step it saves would change lambda by less than the tolerance.  None
+        when it does not converge in ``iterations`` steps (no residual check: the caller's).
+        """
+        v = np.asarray(vector, dtype=complex)
+        norm = v.conj() @ v
+        if not (np.isfinite(norm) and abs(norm) > 0):
+            return None
+        x = v / norm
+        lam = complex(lam)
+        previous = None
+        pencil, mt_values = self.pencil, self.mass_values
+        for step_count in range(1, iterations + 1):
+            try:
+                lu = spla.splu(pencil.T(lam, mt_values), **SUPERLU_OPTIONS)
+            except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
+                return lam, x / np.linalg.norm(x), step_count - 1
+            self.factorizations += 1
+            u = lu.solve(2 * lam * (self.mt @ x) + self.c @ x)
+            denominator = v.conj() @ u
+            if denominator == 0 or not np.isfinite(denominator):
+                return None
+            step = abs(1.0 / denominator)
+            lam -= 1.0 / denominator
+            x = u / denominator
+            scale = max(abs(lam), 1.0)
+            bound = tolerance * scale
+            quadratic = previous is not None and step < 0.1 * previous and step ** 3 <= bound * previous ** 2
+            # round-off of the factorization, as in newton_eigenpair: steps that no longer halve
+            stagnant = step_count >= 3 and step < STAGNATION * scale and step > 0.5 * previous
+            if step <= bound or quadratic or stagnant:
+                if not np.all(np.isfinite(x)):
+                    return None
+                return lam, x / np.linalg.norm(x), step_count
+            previous = step
+        return None
+
+
+class ContinuationStrategy:
+    """The followed roots at each K of a block: Newton from the K before, Arnoldi where unsafe.
+
+    ``pencil`` the problem's :class:`.sparse.SparsePencil`, ``arnoldi`` its
+    :class:`.arnoldi.ArnoldiStrategy` (the first K of a block and the fallback), ``others`` the
+    damped natural roots of the modes not followed (:func:`.arnoldi.damped_roots`; starts a root
+    must stay away from).
+    """
+
+    def __init__(self, pencil, arnoldi, vector_dtype=complex):
+        self.pencil, self.arnoldi, self.vector_dtype = pencil, arnoldi, vector_dtype
+        self.others = arnoldi._other_roots
+
+    def solve(self, K, lam_p, shapes_p, counts):
+        """``[(lam, X, error)]`` per K of the block (``lam_p`` (nK, n_b), ``shapes_p`` (nK, n, n_b));
+        ``counts["continued"]`` and ``["arpack"]`` say how each K was solved, ``failures`` why
+        each K after the first that went to Arnoldi did."""
+        parts, previous = [], None
+        self.failures = []
+        for j, k in enumerate(K):
+            found = None
+            if previous is not None:
+                found = self.continued(float(k), lam_p[j], shapes_p[j], previous)
+                if found is None:
+                    self.failures.append((float(k), self.failure))
+            if found is None:
+                counts["arpack"] += 1
+                found = self.arnoldi.solve(k, lam_p[j], shapes_p[j])
+            else:
+                counts["continued"] += 1
+            drift = found[0] - lam_p[j]
+            previous = {"K": float(k), "lam": found[0], "X": found[1], "lam_p": lam_p[j], "shapes_p": shapes_p[j],
+                        "drift": drift, "order": None,
+                        "slope": None if previous is None or previous["order"] is None else
+                        (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"])}
+            parts.append(found)
+        return parts
+
+    def _fail(self, why):
+        self.failure = why
+        return None
+
+    def starts(self, K, lam_p, shapes_p, previous):
+        r"""Each branch's start at K from the K before, ``(lam (n_b,), X (n, n_b), order)`` or None.
+
+        ``order[b]``: branch b's column at the K before, matched by the predicted shapes.  The
+        start is the prediction plus the truncation's error ``d = lambda - hat lambda`` at the K
+        before, extrapolated linearly in K from the two before when there are two (measured on
+        the three-span bridge: the start's error falls from about 1e-4-3e-2 to 1e-5-7e-3 of
+        ``|lambda|``, and Newton needs a step less on the worst branches)."""
+        order = select_continuing(previous["lam_p"], previous["shapes_p"], lam_p, shapes_p)
+        mac_p = np.abs(np.einsum("ib,ib->b", previous["shapes_p"][:, order].conj(), shapes_p)) ** 2
+        if np.any(mac_p < PREDICTED_MAC):
+            return None
+        previous["order"] = order
+        drift = previous["drift"][order]
+        if previous["slope"] is not None:
+            drift = drift + previous["slope"][order] * (K - previous["K"])
+        X0 = np.asarray(previous["X"][:, order], dtype=complex)
+        return lam_p + drift, X0 / np.linalg.norm(X0, axis=0), order
+
+    def continued(self, K, lam_p, shapes_p, previous):
+        """``(lam, X, error)`` at K by Newton from the roots at the K before, or None (a check
+        failed: ``self.failure`` says which)."""
+        n_b = len(lam_p)
+        starts = self.starts(K, lam_p, shapes_p, previous)
+        if starts is None:
+            return self._fail("predicted order")
+        start, X0, _ = starts
+        # the nearest other start of each branch: followed, mirrored, natural roots not followed
+        near = np.concatenate([start, -start.conj(), self.others])
+        distance = np.abs(start[:, None] - near[None, :])
+        distance[np.arange(n_b), np.arange(n_b)] = np.inf
+        distance[np.arange(n_b), n_b + np.arange(n_b)] = np.inf  # its own mirror: itself if undamped
+        gap = distance.min(axis=1)
+        mass_values = self.pencil.mass_values(K)
+        mats, norms = self.pencil.coefficients(K, mass_values)
+        newton = PencilNewton(self.pencil, mass_values, mats)
+        lam, X = start.copy(), X0.copy()
+        # a branch the air does not move (a lateral or a stay mode) starts on its root already:
+        # its residual at this K says so, and Newton would only stir round-off
+        settled = (error_estimate(mats, start, X0) <= NEWTON_TOLERANCE * np.abs(start)) & \
+            (backward_error(mats, norms, start, X0) < RESIDUAL_TOLERANCE)
+        for b in np.flatnonzero(~settled):
+            pair = newton.solve(start[b], X0[:, b])
+            if pair is None:
+                return self._fail(f"Newton did not converge (branch {b})")
+            lam[b], X[:, b] = pair[0], pair[1]
+            moved = abs(lam[b] - start[b])
+            if not (moved < MOVE * gap[b] and moved < MAX_MOVE * abs(start[b])):
+                return self._fail(f"root far from its start (branch {b}: moved {moved / abs(start[b]):.2g}, "
+                                  f"gap {gap[b] / abs(start[b]):.2g})")
+        why = self.unsafe(lam, X, X0, lam_p, shapes_p)
+        if why:
+            return self._fail(why)
+        if not np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE):
+            return self._fail("backward error")
+        lam, X, error = checked_roots(mats, norms, lam, X, K)
+        return lam, X.astype(self.vector_dtype), error
+
+    @staticmethod
+    def unsafe(lam, X, X0, lam_p, shapes_p) -> str:
+        """Which check on the found roots as a whole fails ("" if none): each shape continues its
+        start, no two branches share a root, the prediction's matching picks them in branch order."""
+        n_b = len(lam)
+        mac_start = np.abs(np.einsum("ib,ib->b", X0.conj(), X)) ** 2
+        if np.any(mac_start < CONTINUATION_MAC):
+            return f"shape left its start (branch {int(np.argmin(mac_start))})"
+        close = np.abs(lam[:, None] - lam[None, :]) <= DISTINCT * np.abs(lam)[:, None]
+        close[np.arange(n_b), np.arange(n_b)] = False
+        if np.any(close):
+            b, c = np.argwhere(close)[0]
+            return f"two branches on one root (branches {b} and {c})"
+        if not np.array_equal(select_continuing(lam, X, lam_p, shapes_p), np.arange(n_b)):
+            return "not the prediction's matching"
+        return ""
