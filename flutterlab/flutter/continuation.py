@@ -25,14 +25,16 @@ first K of every block, which has no K before it inside the block: blocks never 
 other, so the results are bitwise the same on a cluster):
 
 - Newton converged (quadratically, :data:`NEWTON_ITERATIONS` steps at most) to a finite pair;
-- the root moved from its start by less than :data:`MOVE` of the distance from that start to the
-  nearest other start (a followed branch, its mirror root, a natural root not followed) and by
-  less than :data:`MAX_MOVE` ``|lambda|``: a root found far from its start belongs to another branch;
+- the root is nearer its own start than any other start (another followed branch, a mirror root,
+  a natural root not followed) and moved by less than :data:`MAX_MOVE` ``|lambda|``: a root found
+  nearer another start belongs to another branch;
 - the shape correlates with its start: ``MAC(x_b, x^{(0)}_b) >= CONTINUATION_MAC``;
 - no two branches found the same root (MAC between two found shapes above :data:`DISTINCT_MAC`
   or eigenvalues equal to DISTINCT relative);
 - the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
   (:func:`.matching.select_continuing` among them gives the identity);
+- no branch that matches its prediction only loosely (cost above :data:`SAFE_COST`) matches it
+  worse than at the K before: there a root Newton does not follow may be overtaking it;
 - the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
 
 Every accepted root then passes :func:`.roots.checked_roots` (the error estimate
@@ -55,27 +57,43 @@ from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
 
 #: Newton steps per branch before the K goes to Arnoldi (from a good start it needs two or three).
 NEWTON_ITERATIONS = 8
-#: A root may move from its start by this fraction of the distance to the nearest other start
-#: (beyond half of it, it is nearer another root's start than its own) ...
-MOVE = 0.5
-#: ... and by no more than this fraction of its modulus (the starts' errors on the three-span
-#: bridge are below 1e-2 where the predictor follows the branch).
+#: A root must be nearer its own start than any other (another branch's, a mirror, a natural root
+#: not followed), and have moved by less than this fraction of its modulus (the starts' errors on
+#: the three-span bridge are below 1e-2 where the predictor follows the branch).
 MAX_MOVE = 0.05
 #: A continued shape must correlate with its start (MAC) by this much ...
 CONTINUATION_MAC = 0.9
+#: A branch matched to its prediction at a cost (:func:`match_cost`) above this, and rising from
+#: the K before, is losing its prediction: another root (one Newton does not see) may match it
+#: better now, and the Arnoldi search decides.  Below it, a better root would have to lie within
+#: SAFE_COST |hat lambda| of the prediction.  (Three-span bridge: a branch's root changes there
+#: between K = 1.10 and 1.22, its cost against the prediction rising from 0.152 to 0.161 while
+#: the other root's falls to 0.10; well-followed branches cost below 0.01.)
+SAFE_COST = 0.02
+#: "Rising": by more than this factor (the loosely followed branches' costs drift by a few tenths of a
+#: per cent from K to K; the change above rose by 5 %).
+COST_RISE = 1.01
 #: Two branches' roots closer than this (relative) are one root found twice.  Not their shapes'
 #: MAC: distinct branches' shapes reach a (Euclidean) MAC of 0.9 on the three-span bridge (mixed
 #: translations and rotations); one root found twice agrees to about 1e-13.
 DISTINCT = 1e-9
-#: The predicted branches at two consecutive K are matched by shape; below this MAC the order of
-#: the predictions is ambiguous and the K goes to Arnoldi.
-PREDICTED_MAC = 0.9
+#: The predicted branches at two consecutive K are matched by shape; below this MAC (the tracking's
+#: confidence, :data:`.grid.MAC_CONFIDENCE`) the order of the predictions is ambiguous and the K
+#: goes to Arnoldi.  (A veering that passes is caught by the final matching against the predictions.)
+PREDICTED_MAC = 0.5
 
 #: SuperLU without its column ordering (COLAMD) and equilibration: on these small banded matrices
 #: those are most of its time (measured at 244 DOFs: 0.20 against 0.59 ms per LU; 964 DOFs 0.82
 #: against 2.4 ms), while the model's node numbering keeps the fill within 10-40 % of COLAMD's.
 #: Partial pivoting is kept, and every root's residual is checked anyway.
 SUPERLU_OPTIONS = {"permc_spec": "NATURAL", "options": {"Equil": False}}
+
+
+def match_cost(lam, X, lam_p, shapes_p) -> np.ndarray:
+    """Each branch's cost against its own prediction in :func:`.matching.select_continuing`'s
+    assignment: ``(1 - MAC) + |hat lambda - lambda| / |hat lambda|``."""
+    mac = np.abs(np.einsum("ib,ib->b", shapes_p.conj(), X)) ** 2
+    return (1.0 - mac) + np.abs(lam_p - lam) / np.abs(lam_p)
 
 
 class PencilNewton:
@@ -86,10 +104,35 @@ class PencilNewton:
     ``(Mt, C, K_s)`` for the products.
     """
 
-    def __init__(self, pencil, mass_values, mats):
+    def __init__(self, pencil, mass_values):
         self.pencil, self.mass_values = pencil, mass_values
-        self.mt, self.c, _ = mats
+        # T(lambda) and T'(lambda) = 2 lambda Mt + C as two csc matrices whose values are
+        # overwritten at each step: no sparse additions, conversions or format checks
+        self._T = pencil.matrix(np.array(mass_values, dtype=complex))
+        self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
         self.factorizations = 0
+
+    def factorize(self, lam):
+        """The sparse LU of ``T(lam)`` (SUPERLU_OPTIONS); RuntimeError if exactly singular."""
+        pencil = self.pencil
+        np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._T.data)
+        self._T.data += pencil.Ks
+        lu = spla.splu(self._T, **SUPERLU_OPTIONS)
+        self.factorizations += 1
+        self.lu = lu
+        return lu
+
+    def left_vector(self, x):
+        """An approximate left eigenvector ``y`` (``y^H T(lambda) ~ 0``) of the pair just found: one
+        step of inverse iteration with the last factorization (at the last Newton iterate, within
+        about a step of the eigenvalue), from ``conj(x)`` (exact for a complex-symmetric T)."""
+        y = self.lu.solve(np.conj(x), trans="H")
+        return y / np.linalg.norm(y)
+
+    def derivative_times(self, lam, x):
+        """``T'(lam) x = (2 lam Mt + C) x``."""
+        np.add(2 * lam * self.mass_values, self.pencil.C, out=self._derivative.data)
+        return self._derivative @ x
 
     def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE):
         r"""``(lambda, x, steps)`` near ``(lam, vector)``, ``x`` of unit 2-norm, or None.
@@ -109,14 +152,12 @@ class PencilNewton:
         x = v / norm
         lam = complex(lam)
         previous = None
-        pencil, mt_values = self.pencil, self.mass_values
         for step_count in range(1, iterations + 1):
             try:
-                lu = spla.splu(pencil.T(lam, mt_values), **SUPERLU_OPTIONS)
+                lu = self.factorize(lam)
             except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
                 return lam, x / np.linalg.norm(x), step_count - 1
-            self.factorizations += 1
-            u = lu.solve(2 * lam * (self.mt @ x) + self.c @ x)
+            u = lu.solve(self.derivative_times(lam, x))
             denominator = v.conj() @ u
             if denominator == 0 or not np.isfinite(denominator):
                 return None
@@ -161,15 +202,18 @@ class ContinuationStrategy:
                 found = self.continued(float(k), lam_p[j], shapes_p[j], previous)
                 if found is None:
                     self.failures.append((float(k), self.failure))
+            continued = found is not None
             if found is None:
                 counts["arpack"] += 1
                 found = self.arnoldi.solve(k, lam_p[j], shapes_p[j])
             else:
                 counts["continued"] += 1
             drift = found[0] - lam_p[j]
+            # the truncation error's slope in K: only across a continued step, where each column is
+            # the same root on both sides (an Arnoldi search may hand a column to another root)
             previous = {"K": float(k), "lam": found[0], "X": found[1], "lam_p": lam_p[j], "shapes_p": shapes_p[j],
-                        "drift": drift, "order": None,
-                        "slope": None if previous is None or previous["order"] is None else
+                        "drift": drift, "order": None, "cost": match_cost(found[0], found[1], lam_p[j], shapes_p[j]),
+                        "slope": None if not continued else
                         (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"])}
             parts.append(found)
         return parts
@@ -205,15 +249,12 @@ class ContinuationStrategy:
         if starts is None:
             return self._fail("predicted order")
         start, X0, _ = starts
-        # the nearest other start of each branch: followed, mirrored, natural roots not followed
-        near = np.concatenate([start, -start.conj(), self.others])
-        distance = np.abs(start[:, None] - near[None, :])
-        distance[np.arange(n_b), np.arange(n_b)] = np.inf
-        distance[np.arange(n_b), n_b + np.arange(n_b)] = np.inf  # its own mirror: itself if undamped
-        gap = distance.min(axis=1)
+        # every other known root: the other branches' starts, their mirrors, the natural roots not followed
+        known = np.concatenate([start, -start.conj(), self.others])
+        own = np.zeros(known.size, dtype=bool)
         mass_values = self.pencil.mass_values(K)
         mats, norms = self.pencil.coefficients(K, mass_values)
-        newton = PencilNewton(self.pencil, mass_values, mats)
+        newton = PencilNewton(self.pencil, mass_values)
         lam, X = start.copy(), X0.copy()
         # a branch the air does not move (a lateral or a stay mode) starts on its root already:
         # its residual at this K says so, and Newton would only stir round-off
@@ -225,12 +266,19 @@ class ContinuationStrategy:
                 return self._fail(f"Newton did not converge (branch {b})")
             lam[b], X[:, b] = pair[0], pair[1]
             moved = abs(lam[b] - start[b])
-            if not (moved < MOVE * gap[b] and moved < MAX_MOVE * abs(start[b])):
+            own[[b, n_b + b]] = True  # its own start, and its mirror (itself when undamped)
+            nearest = np.abs(lam[b] - known[~own]).min(initial=np.inf)
+            own[[b, n_b + b]] = False
+            if not (moved < nearest and moved < MAX_MOVE * abs(start[b])):
                 return self._fail(f"root far from its start (branch {b}: moved {moved / abs(start[b]):.2g}, "
-                                  f"gap {gap[b] / abs(start[b]):.2g})")
+                                  f"another start at {nearest / abs(start[b]):.2g})")
         why = self.unsafe(lam, X, X0, lam_p, shapes_p)
         if why:
             return self._fail(why)
+        cost = match_cost(lam, X, lam_p, shapes_p)
+        losing = (cost > SAFE_COST) & (cost > COST_RISE * previous["cost"][starts[2]])
+        if np.any(losing):
+            return self._fail(f"losing its prediction (branch {int(np.flatnonzero(losing)[0])})")
         if not np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE):
             return self._fail("backward error")
         lam, X, error = checked_roots(mats, norms, lam, X, K)

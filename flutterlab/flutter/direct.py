@@ -67,6 +67,9 @@ EXTRA_MODES = 10
 #: A cold start costs about a third more LUs: 8 K per block keep about 90 % of the warm start's
 #: saving and leave 11 tasks to balance for 89 K.
 BLOCK_K = 8
+#: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.08 s
+#: at 244 DOFs), each further one Newton steps (about 0.03 s): longer blocks, fewer searches.
+CONTINUATION_BLOCK_K = 16
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -167,7 +170,7 @@ class DirectProblem:
         """The K of a sweep cut into the blocks :meth:`solve_block` solves: BLOCK_K consecutive K
         (fewer when memory limits the dense stack), each a task on a cluster, the same serially."""
         K = np.asarray(K, dtype=float)
-        size = min(self.chunk, BLOCK_K)
+        size = CONTINUATION_BLOCK_K if self.continuing else min(self.chunk, BLOCK_K)
         return [K[start:start + size] for start in range(0, len(K), size)]
 
     def solve_block(self, K) -> tuple[Eigen, dict]:

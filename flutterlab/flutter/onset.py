@@ -7,12 +7,22 @@ and ``K_j`` is first located by the paper's linear interpolation (step 4):
            \omega^f = \frac{\sigma_j \omega_{j-1} - \sigma_{j-1} \omega_j}{\sigma_j - \sigma_{j-1}},
            \qquad U^f = B\,\omega^f / K^f,
 
-and then refined by Brent's method on ``sigma(K)`` of the same branch.  Each trial K
-continues the one eigenpair of the branch from the interval's end points
-(:func:`continue_pair`: Newton's method, one factorization per step, from the eigenvalue
-interpolated in K; halving the step when Newton fails or leaves the branch).  No trial
-re-solves the whole eigenproblem.  The refined value is independent of the grid to the
-root finder's tolerance.
+and then refined by Newton's method on ``sigma(K)`` of the same branch, safeguarded by the
+interval (:func:`refine`): the eigenvalue's derivative
+
+.. math::  \frac{d\lambda}{dK} = -\frac{y^H \lambda^2 \frac{\partial A_{ae}}{\partial K} x}
+           {y^H (2\lambda \tilde M + C) x}
+
+(``x``, ``y`` the right and left eigenvectors; differentiating Eq. 14 at fixed lambda) gives the
+step ``-sigma / Re(d lambda / dK)``; a step leaving the bracket of the sign change bisects it.
+It converges quadratically from the interpolated K (three or four trial K, against seven to
+eight for Brent's method to its K_TOLERANCE), and to a tighter tolerance
+(:data:`NEWTON_K_TOLERANCE`).  Brent's method on the same function remains the fallback.  Each
+trial K continues the one eigenpair of the branch: from the last trial, moved by its derivative,
+else from the interval's end points (:func:`continue_pair`: Newton's method, one factorization
+per step, from the eigenvalue interpolated in K; halving the step when Newton fails or leaves
+the branch).  No trial re-solves the whole eigenproblem.  The refined value is independent of
+the grid to the root finder's tolerance.
 
 Only real crossings are refined: a damping within the solve's own error of zero is
 set to zero before (``analysis``), so a neutral branch whose damping flips sign at
@@ -30,11 +40,18 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from .continuation import PencilNewton
 from .eigen import newton_eigenpair, pair_error, problem_matrices
+from .sparse import RESIDUAL_TOLERANCE, backward_error
 from .tracking import Tracked, mac_matrix
 
-#: Tolerance of the refined reduced frequency (absolute, in K).
+#: Tolerance of the refined reduced frequency (absolute, in K) of Brent's method (the fallback).
 K_TOLERANCE = 1e-10
+#: Newton's method on sigma(K) accepts a K once its step is below this (relative; the K after a
+#: step below NEWTON_K_FINAL is accepted without another: its error is about the step squared).
+NEWTON_K_TOLERANCE = 1e-13
+NEWTON_K_FINAL = 1e-7
+NEWTON_K_ITERATIONS = 12
 #: A Newton-continued eigenvector must correlate with the branch's by this much (MAC).
 NEWTON_MAC = 0.9
 #: Halvings of a continuation step before the continuation gives up.
@@ -99,13 +116,37 @@ def interpolated_crossings(tracked: Tracked, B_ref: float) -> list[Crossing]:
     return crossings
 
 
-def _newton_on_branch(problem, K, lam_guess, reference):
-    pair = newton_eigenpair(*problem_matrices(problem, K), lam_guess, np.asarray(reference, dtype=complex))
+def _pencil_newton(problem, K, lam_guess, reference):
+    """Newton on the pencil's value arrays (:class:`.continuation.PencilNewton`) with
+    :func:`.eigen.newton_eigenpair`'s residual check: ``(lam, x, newton)`` or None."""
+    pencil = problem.pencil
+    mass_values = pencil.mass_values(float(K))
+    newton = PencilNewton(pencil, mass_values)
+    pair = newton.solve(lam_guess, reference)
+    if pair is None:
+        return None
+    mats, norms = pencil.coefficients(float(K), mass_values)
+    if not backward_error(mats, norms, np.array([pair[0]]), pair[1][:, None])[0] <= RESIDUAL_TOLERANCE:
+        return None
+    return pair[0], pair[1], newton
+
+
+def _newton_on_branch(problem, K, lam_guess, reference, with_solver=False):
+    """The branch's pair at K by Newton from ``lam_guess`` and the branch's ``reference`` vector, or
+    None when Newton fails or leaves the branch (MAC below NEWTON_MAC); with ``with_solver`` also
+    the :class:`.continuation.PencilNewton` that found it (None for a problem without a pencil)."""
+    reference = np.asarray(reference, dtype=complex)
+    if hasattr(problem, "pencil"):
+        # the direct problem: T(lambda) from the pencil's value arrays, no sparse additions
+        found = _pencil_newton(problem, K, lam_guess, reference)
+        pair, solver = (None, None) if found is None else (found[:2], found[2])
+    else:
+        pair, solver = newton_eigenpair(*problem_matrices(problem, K), lam_guess, reference), None
     if pair is None or not pair[0].imag > 0:
         return None
-    if mac_matrix(np.asarray(reference, dtype=complex)[:, None], pair[1][:, None])[0, 0] < NEWTON_MAC:
+    if mac_matrix(reference[:, None] / np.linalg.norm(reference), pair[1][:, None])[0, 0] < NEWTON_MAC:
         return None
-    return pair
+    return (pair, solver) if with_solver else pair
 
 
 def continue_pair(problem, start, end, K, depth=CONTINUATION_HALVINGS):
@@ -130,8 +171,71 @@ def continue_pair(problem, start, end, K, depth=CONTINUATION_HALVINGS):
     return continue_pair(problem, *((inner, far) if middle < far[0] else (far, inner)), K, depth - 1)
 
 
+def eigenvalue_derivative(problem, K, lam, x, solver) -> complex:
+    r"""``d lambda / dK`` of the pair ``(lam, x)`` at K (module docstring): the left vector from the
+    Newton solver's last factorization, ``dA_ae / dK`` from the pencil (a central difference)."""
+    pencil = problem.pencil
+    y = solver.left_vector(x)
+    mats, _ = pencil.coefficients(float(K), solver.mass_values)
+    dmass = pencil.matrix(pencil.mass_derivative_values(float(K)))
+    numerator = y.conj() @ (dmass @ x) * lam * lam
+    denominator = y.conj() @ (2 * lam * (mats[0] @ x) + mats[1] @ x)
+    return complex(-numerator / denominator)
+
+
+def _newton_in_K(crossing, problem, found):
+    """Newton's method on sigma(K) in the crossing's interval (module docstring): ``K_f`` with
+    ``found[K_f]`` its pair, or None (the branch could not be continued: Brent's method then)."""
+    K0, K1 = crossing.interval
+    (lam0, vec0), (lam1, vec1) = crossing.ends
+    start, end = (K0, lam0, vec0), (K1, lam1, vec1)
+    low, high = (K0, lam0.real), (K1, lam1.real)  # the bracket: sigma changes sign between them
+    K, last = crossing.K_interp, None
+    if not K0 < K < K1:
+        K = 0.5 * (K0 + K1)
+    for _ in range(NEWTON_K_ITERATIONS):
+        result = None
+        if last is not None:  # from the last trial, moved along the branch by its derivative
+            result = _newton_on_branch(problem, K, last[1] + last[3] * (K - last[0]), last[2], with_solver=True)
+        if result is None:
+            pair = continue_pair(problem, start, end, K)
+            if pair is None:
+                return None
+            # the factorization for the derivative's left vector: at the pair itself
+            result = _newton_on_branch(problem, K, pair[0], pair[1], with_solver=True)
+            if result is None:
+                return None
+        (lam, x), solver = result
+        found[K] = (lam, x)
+        derivative = eigenvalue_derivative(problem, K, lam, x, solver)
+        sigma = lam.real
+        if sigma == 0:
+            return K
+        if np.sign(sigma) == np.sign(low[1]):
+            low = (K, sigma)
+        else:
+            high = (K, sigma)
+        step = -sigma / derivative.real if derivative.real != 0 else np.inf
+        if abs(step) <= NEWTON_K_TOLERANCE * K:
+            return K
+        lo, hi = sorted((low[0], high[0]))
+        following = K + step
+        if not lo < following < hi:
+            following, step = 0.5 * (lo + hi), np.inf  # the step leaves the bracket: bisect
+        last = (K, lam, x, derivative)
+        if abs(step) <= NEWTON_K_FINAL * K:
+            # the step is the error of K to first order: after it, what is left is about its square
+            result = _newton_on_branch(problem, following, lam + derivative * step, x, with_solver=True)
+            if result is not None:
+                found[following] = result[0]
+                return following
+        K = following
+    return None
+
+
 def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
-    """Brent's method on sigma(K) of ``crossing.branch`` in its interval, by continuation."""
+    """Newton's method on sigma(K) of ``crossing.branch`` in its interval (Brent's where it fails),
+    by continuation; with a problem without a pencil (the multi-mode one), Brent's method."""
     K0, K1 = crossing.interval
     (lam0, vec0), (lam1, vec1) = crossing.ends
     start, end = (K0, lam0, vec0), (K1, lam1, vec1)
@@ -148,9 +252,11 @@ def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
             found[K] = pair
         return found[K][0].real
 
+    K_f = _newton_in_K(crossing, problem, found) if hasattr(problem, "pencil") else None
     try:
-        K_f = brentq(branch_sigma, K0, K1, xtol=K_TOLERANCE, rtol=4 * np.finfo(float).eps)
-        branch_sigma(K_f)
+        if K_f is None:
+            K_f = brentq(branch_sigma, K0, K1, xtol=K_TOLERANCE, rtol=4 * np.finfo(float).eps)
+            branch_sigma(K_f)
     except Lost:
         # the branch could not be continued across its interval: the paper's interpolation stands
         crossing.K, crossing.omega, crossing.U = crossing.K_interp, crossing.omega_interp, crossing.U_interp

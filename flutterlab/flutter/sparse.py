@@ -86,6 +86,15 @@ class SparsePencil:
         out[self._aero_pos] += self._aero.T @ w
         return out
 
+    def mass_derivative_values(self, K: float, step=1e-6) -> np.ndarray:
+        """Values of ``d(M + A_ae)/dK`` on the pattern: the weights' central difference over
+        ``K (1 +- step)`` (truncation ~step^2, round-off ~eps/step relative: about 1e-10)."""
+        h = step * K
+        w = self.rho * np.atleast_2d(self._weights(np.array([K + h, K - h])))
+        out = np.zeros(self.M.size, dtype=complex)
+        out[self._aero_pos] = self._aero.T @ ((w[0] - w[1]) / (2 * h))
+        return out
+
     def coefficients(self, K: float, mass_values=None):
         """``(Mt, C, K_s)`` at K as sparse csc matrices, and their Frobenius norms (``mass_values``:
         those of ``Mt`` when the caller has them)."""
