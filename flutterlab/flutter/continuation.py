@@ -33,8 +33,9 @@ other, so the results are bitwise the same on a cluster):
   or eigenvalues equal to DISTINCT relative);
 - the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
   (:func:`.matching.select_continuing` among them gives the identity);
-- no branch that matches its prediction only loosely (cost above :data:`SAFE_COST`) matches it
-  worse than at the K before: there a root Newton does not follow may be overtaking it;
+- no branch whose root lies far from its prediction (:data:`SAFE_COST`) matches it worse than at
+  the K before, and none has a natural root not followed nearer its prediction than its own root:
+  there a root Newton does not follow may be overtaking it;
 - the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
 
 Every accepted root then passes :func:`.roots.checked_roots` (the error estimate
@@ -57,18 +58,30 @@ from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
 
 #: Newton steps per branch before the K goes to Arnoldi (from a good start it needs two or three).
 NEWTON_ITERATIONS = 8
+#: The sweep's Newton stops once the next step is predicted below this (relative): the accuracy of
+#: the Arnoldi strategy's roots (ARPACK's tolerance 1e-10 on 1 / (lambda - s) leaves about 1e-12 of
+#: |lambda|; the two agree to 1e-12 on the three-span bridge).  The refinement's Newton goes on to
+#: :data:`.eigen.NEWTON_TOLERANCE`.  A root whose damping's sign this leaves unresolved is
+#: polished by :func:`.roots.checked_roots`, as Arnoldi's are.
+SWEEP_TOLERANCE = 1e-12
 #: A root must be nearer its own start than any other (another branch's, a mirror, a natural root
 #: not followed), and have moved by less than this fraction of its modulus (the starts' errors on
 #: the three-span bridge are below 1e-2 where the predictor follows the branch).
 MAX_MOVE = 0.05
-#: A continued shape must correlate with its start (MAC) by this much ...
-CONTINUATION_MAC = 0.9
-#: A branch matched to its prediction at a cost (:func:`match_cost`) above this, and rising from
-#: the K before, is losing its prediction: another root (one Newton does not see) may match it
-#: better now, and the Arnoldi search decides.  Below it, a better root would have to lie within
-#: SAFE_COST |hat lambda| of the prediction.  (Three-span bridge: a branch's root changes there
-#: between K = 1.10 and 1.22, its cost against the prediction rising from 0.152 to 0.161 while
-#: the other root's falls to 0.10; well-followed branches cost below 0.01.)
+#: A continued shape must correlate with its start (MAC) by this much: the tracking's own confidence
+#: (:data:`.grid.MAC_CONFIDENCE`), above which it would join the two roots itself.  (Not 0.9: the
+#: strongly damped branches of the 20-element cantilever turn to a MAC of 0.81-0.93 over a 10 % step
+#: of K, and Newton lands on Arnoldi's roots there.)
+CONTINUATION_MAC = 0.5
+#: A branch whose root lies more than this fraction of |hat lambda| from its prediction, and whose
+#: cost against it (:func:`match_cost`) rises from the K before, is losing its prediction: another
+#: root, one Newton does not follow, may match it better now, and the Arnoldi search decides.
+#: (Measured on the three-span bridge: between K = 1.10 and 1.22 the prediction of one branch moves
+#: to another root, the continued root 7 % away and its cost rising from 0.153 to 0.161, the other's
+#: falling to 0.10.  The strongly damped branches of the 20-element cantilever match their
+#: predictions loosely by shape (MAC 0.9) but within 0.3 % in eigenvalue, their costs rising by up
+#: to 3x from K to K, and keep their roots: Arnoldi finds the same at every K.)  So is a branch
+#: with a natural root not followed nearer its prediction than its own root.
 SAFE_COST = 0.02
 #: "Rising": by more than this factor (the loosely followed branches' costs drift by a few tenths of a
 #: per cent from K to K; the change above rose by 5 %).
@@ -260,8 +273,10 @@ class ContinuationStrategy:
         # its residual at this K says so, and Newton would only stir round-off
         settled = (error_estimate(mats, start, X0) <= NEWTON_TOLERANCE * np.abs(start)) & \
             (backward_error(mats, norms, start, X0) < RESIDUAL_TOLERANCE)
+        cost_before = previous["cost"][starts[2]]
+        # the checks of one branch right after its Newton: a failing K costs only the branches before
         for b in np.flatnonzero(~settled):
-            pair = newton.solve(start[b], X0[:, b])
+            pair = newton.solve(start[b], X0[:, b], tolerance=SWEEP_TOLERANCE)
             if pair is None:
                 return self._fail(f"Newton did not converge (branch {b})")
             lam[b], X[:, b] = pair[0], pair[1]
@@ -272,13 +287,17 @@ class ContinuationStrategy:
             if not (moved < nearest and moved < MAX_MOVE * abs(start[b])):
                 return self._fail(f"root far from its start (branch {b}: moved {moved / abs(start[b]):.2g}, "
                                   f"another start at {nearest / abs(start[b]):.2g})")
+            mac = abs(np.vdot(X0[:, b], X[:, b])) ** 2
+            if mac < CONTINUATION_MAC:
+                return self._fail(f"shape left its start (branch {b}: MAC {mac:.3g})")
+            cost = match_cost(lam[b:b + 1], X[:, b:b + 1], lam_p[b:b + 1], shapes_p[:, b:b + 1])[0]
+            distance = abs(lam[b] - lam_p[b])
+            if (distance > SAFE_COST * abs(lam_p[b]) and cost > COST_RISE * cost_before[b]) or \
+                    np.any(np.abs(self.others - lam_p[b]) < distance):
+                return self._fail(f"losing its prediction (branch {b})")
         why = self.unsafe(lam, X, X0, lam_p, shapes_p)
         if why:
             return self._fail(why)
-        cost = match_cost(lam, X, lam_p, shapes_p)
-        losing = (cost > SAFE_COST) & (cost > COST_RISE * previous["cost"][starts[2]])
-        if np.any(losing):
-            return self._fail(f"losing its prediction (branch {int(np.flatnonzero(losing)[0])})")
         if not np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE):
             return self._fail("backward error")
         lam, X, error = checked_roots(mats, norms, lam, X, K)

@@ -1,0 +1,213 @@
+"""The continuation strategy of the sparse direct solver below PROJECTED_DOF, and the refinement of
+the crossings by Newton's method on sigma(K) (flutterlab.flutter.continuation, .onset).
+
+References are independent of the code tested: the dense companion solve of the same matrices
+(every root), the Arnoldi strategy's complete search, Eq. (14) itself (residuals), a finite
+difference of lambda in K for the eigenvalue's derivative, and Brent's method to a tight
+tolerance for the refined onsets.  Each check that sends a K back to Arnoldi is made to fail on
+purpose, once each, and the K must come out as Arnoldi's.
+"""
+
+import sys
+
+import numpy as np
+import pytest
+
+from flutterlab.flutter import continuation, direct
+from flutterlab.flutter.continuation import ContinuationStrategy, PencilNewton
+from flutterlab.flutter.direct import direct_problem
+from flutterlab.flutter.eigen import companion_roots, newton_eigenpair
+from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error
+
+from test_flutter_direct import cantilever
+
+onset = sys.modules["flutterlab.flutter.onset"]
+direct_module = sys.modules["flutterlab.flutter.direct"]
+#: Consecutive K of one block, as the default grid spaces them (about 10 % apart).
+BLOCK = np.geomspace(0.5, 1.0, 8)
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return direct_problem(cantilever(20), damping=0.005, solver="sparse")[0]
+
+
+def block_inputs(problem, K):
+    lam_p, y_p = problem.predictor.predict(K)
+    shapes = np.stack([problem.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(K))])
+    return lam_p, shapes
+
+
+def arnoldi_roots(problem, K):
+    lam_p, shapes = block_inputs(problem, K)
+    return [problem.arnoldi.solve(k, lam_p[j], shapes[j]) for j, k in enumerate(K)]
+
+
+def test_the_problem_below_projected_dof_continues(problem):
+    assert problem.n < direct_module.PROJECTED_DOF
+    assert problem.continuing and not problem.projecting
+    assert [len(b) for b in problem.blocks(np.geomspace(0.1, 6.0, 41))] == [16, 16, 9]
+
+
+def test_continued_roots_are_arnoldis_and_the_dense_ones(problem):
+    eigen, counts = problem.solve_block(BLOCK)
+    assert counts["arpack"] == 1 and counts["continued"] == len(BLOCK) - 1  # only the block's first K searched
+    reference = arnoldi_roots(problem, BLOCK)
+    for j, k in enumerate(BLOCK):
+        lam = eigen.lam[j]
+        np.testing.assert_allclose(lam, reference[j][0], rtol=1e-10, atol=0)
+        mats, norms = problem.pencil.coefficients(k)
+        assert np.all(backward_error(mats, norms, lam, eigen.vectors[j]) < RESIDUAL_TOLERANCE)
+        # every root is one of the dense companion solve's, to that solve's accuracy: its backward
+        # error eps ||companion|| ~ eps omega_max^2 is about 1e-8 of the lowest roots here
+        dense, _ = companion_roots(mats[0].toarray()[None], mats[1].toarray(), mats[2].toarray())
+        nearest = np.abs(lam[:, None] - dense[0][None, :]).min(axis=1)
+        assert np.all(nearest < 1e-7 * np.abs(lam))
+        # honest error estimates: the two solvers differ by no more than their errors (or round-off)
+        difference = np.abs(lam - reference[j][0])
+        assert np.all(difference <= np.maximum(10 * (eigen.error[j] + reference[j][2]), 1e-12 * np.abs(lam)))
+
+
+def test_pencil_newton_is_newton_eigenpair(problem):
+    k = 0.8
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    exact = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    mass_values = problem.pencil.mass_values(k)
+    mats, _ = problem.pencil.coefficients(k, mass_values)
+    for b in (0, 3, 7):
+        start = exact[0][b] * (1 + 3e-4j)
+        ours = PencilNewton(problem.pencil, mass_values).solve(start, exact[1][:, b])
+        theirs = newton_eigenpair(*mats, start, exact[1][:, b])
+        assert ours[0] == pytest.approx(theirs[0], rel=1e-12)
+        assert ours[0] == pytest.approx(exact[0][b], rel=1e-11)
+        assert ours[2] <= 3  # quadratic convergence from a start 3e-4 off: the third step is not taken
+
+
+def previous_state(problem, k):
+    """The strategy's state after solving k by Arnoldi (what the next K continues from)."""
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    lam, X, _ = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    return {"K": k, "lam": lam, "X": X, "lam_p": lam_p[0], "shapes_p": shapes[0], "drift": lam - lam_p[0],
+            "order": None, "cost": continuation.match_cost(lam, X, lam_p[0], shapes[0]), "slope": None}
+
+
+def continue_once(problem, state, k):
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    strategy = problem.continuation
+    return strategy.continued(k, lam_p[0], shapes[0], state), strategy
+
+
+def test_a_start_on_another_branch_root_is_refused(problem):
+    """One branch started beyond another's start, with its vector: Newton lands on the other's root,
+    which is nearer the other's start than its own (the jump Arnoldi's complete search exists for)."""
+    state = previous_state(problem, BLOCK[0])
+    lam_p, shapes = block_inputs(problem, BLOCK[1:2])
+    start, _, order = problem.continuation.starts(BLOCK[1], lam_p[0], shapes[0], dict(state))
+    one, two = 5, 6
+    root_two = arnoldi_roots(problem, BLOCK[1:2])[0][0][two]
+    state["drift"][order[one]] += start[two] + 0.5 * (start[two] - root_two) - start[one]
+    state["X"][:, order[one]] = state["X"][:, order[two]]
+    found, strategy = continue_once(problem, state, BLOCK[1])
+    assert found is None
+    assert strategy.failure.startswith("root far from its start")
+
+
+def test_two_branches_on_one_root_are_refused():
+    lam = np.array([1j, 2j, 2j * (1 + 1e-12)])
+    X = np.eye(4, 3, dtype=complex)
+    X[:, 2] = X[:, 1]
+    why = ContinuationStrategy.unsafe(lam, X, X, lam, X)
+    assert why.startswith("two branches on one root (branches 1 and 2")
+
+
+def test_a_shape_that_leaves_its_start_is_refused(problem):
+    state = previous_state(problem, BLOCK[0])
+    b = 4
+    rng = np.random.default_rng(1)
+    state["X"][:, b] = rng.standard_normal(problem.n)  # the root's value, another shape
+    state["X"][:, b] /= np.linalg.norm(state["X"][:, b])
+    found, strategy = continue_once(problem, state, BLOCK[1])
+    assert found is None
+    assert strategy.failure.startswith(("shape left its start", "root far from its start",
+                                        "Newton did not converge"))
+
+
+@pytest.mark.parametrize("setting, why", [
+    (("NEWTON_ITERATIONS", 1), "Newton did not converge"),
+    (("RESIDUAL_TOLERANCE", 0.0), "backward error"),
+    (("PREDICTED_MAC", 1.5), "predicted order"),
+    (("SAFE_COST", -1.0), "losing its prediction"),
+])
+def test_each_check_sends_the_k_to_arnoldi(problem, monkeypatch, setting, why):
+    state = previous_state(problem, BLOCK[0])
+    if setting[0] == "SAFE_COST":
+        state["cost"] = np.zeros_like(state["cost"])  # every branch matched perfectly before: now worse
+    if setting[0] == "NEWTON_ITERATIONS":
+        monkeypatch.setattr(PencilNewton.solve, "__defaults__", (1, PencilNewton.solve.__defaults__[1]))
+    else:
+        monkeypatch.setattr(continuation, *setting)
+    found, strategy = continue_once(problem, state, BLOCK[1])
+    assert found is None and strategy.failure.startswith(why)
+    # ... and the whole block is then Arnoldi's, K by K, bitwise
+    if setting[0] == "SAFE_COST":
+        return  # costs are never all zero inside a block: the block itself does not take this path
+    eigen, counts = problem.solve_block(BLOCK[:3])
+    assert counts["arpack"] == 3 and counts["continued"] == 0
+    for j, found in enumerate(arnoldi_roots(problem, BLOCK[:3])):
+        np.testing.assert_array_equal(eigen.lam[j], found[0])
+
+
+def test_eigenvalue_derivative_is_the_finite_difference(problem):
+    k, h = 0.8, 1e-5
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    lam, X, _ = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    b = int(np.argmax(np.abs(lam.real)))  # the most aerodynamically damped branch
+    (pair, solver) = onset._newton_on_branch(problem, k, lam[b], X[:, b], with_solver=True)
+    derivative = onset.eigenvalue_derivative(problem, k, pair[0], pair[1], solver)
+    plus = onset._newton_on_branch(problem, k + h, pair[0] + derivative * h, pair[1])
+    minus = onset._newton_on_branch(problem, k - h, pair[0] - derivative * h, pair[1])
+    central = (plus[0] - minus[0]) / (2 * h)
+    assert abs(derivative - central) < 1e-6 * abs(central)
+
+
+class WithoutPencil:
+    """The same problem without its pencil: onset.refine then uses Brent's method (the reference)."""
+
+    def __init__(self, problem):
+        self.matrices, self.B_ref = problem.matrices, problem.B_ref
+
+
+def test_newton_in_k_onsets_are_brents_to_a_tight_tolerance(monkeypatch):
+    model = cantilever(20)
+    grid = np.geomspace(0.3, 2.0, 12)
+    result = direct(model, damping=0.005, K=grid, solver="sparse")
+    assert len(result.onsets) >= 1
+    problem = result.problem
+    from flutterlab.flutter.analysis import solve_grid
+
+    crossings = onset.interpolated_crossings(solve_grid(problem, grid, False), problem.B_ref)
+    monkeypatch.setattr(onset, "K_TOLERANCE", 1e-15)
+    trials = []
+    original = onset.continue_pair
+    monkeypatch.setattr(onset, "continue_pair", lambda *a, **k: trials.append(1) or original(*a, **k))
+    for crossing in crossings:
+        newton = onset.refine(onset.Crossing(**{**crossing.__dict__}), problem, problem.B_ref)
+        brent = onset.refine(onset.Crossing(**{**crossing.__dict__}), WithoutPencil(problem), problem.B_ref)
+        assert newton.refined and brent.refined
+        assert newton.U == pytest.approx(brent.U, rel=1e-12)
+        assert newton.omega == pytest.approx(brent.omega, rel=1e-12)
+        assert abs(newton.sigma) < 1e-12 * newton.omega
+    np.testing.assert_allclose(np.sort(result.onsets["U"]), np.sort([
+        onset.refine(onset.Crossing(**{**c.__dict__}), problem, problem.B_ref).U for c in crossings]), rtol=1e-12)
+
+
+def test_the_onsets_agree_with_the_dense_solvers():
+    model = cantilever(30)
+    grid = np.geomspace(0.3, 2.0, 12)
+    dense = direct(model, damping=0.005, K=grid, solver="dense")
+    sparse = direct(model, damping=0.005, K=grid, solver="sparse")
+    assert sparse.problem.counts["continued"] > 0
+    columns = ["branch", "mode", "kind"]
+    assert sparse.onsets[columns].equals(dense.onsets[columns])
+    np.testing.assert_allclose(sparse.onsets["U"], dense.onsets["U"], rtol=1e-10)
+    np.testing.assert_allclose(sparse.onsets["omega"], dense.onsets["omega"], rtol=1e-10)
