@@ -33,7 +33,8 @@ other, so the results are bitwise the same on a cluster):
   or eigenvalues equal to DISTINCT relative);
 - the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
   (:func:`.matching.select_continuing` among them gives the identity);
-- no branch whose root lies far from its prediction (:data:`SAFE_COST`) matches it worse than at
+- every root's shape correlates with its prediction's (MAC at least :data:`PREDICTION_MAC`), and
+  no branch whose root lies far from its prediction (:data:`SAFE_COST`) matches it worse than at
   the K before, and none has a natural root not followed nearer its prediction than its own root:
   there a root Newton does not follow may be overtaking it;
 - the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
@@ -56,6 +57,10 @@ from .matching import select_continuing
 from .roots import checked_roots
 from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
 
+#: A K is continued from the K before only this close (relative): the default grid's step is 10.8 %
+#: (41 points over a factor of 60), where the starts were measured; the re-solves' blocks join
+#: subdivisions of intervals far apart, and the first K of each subdivision is searched.
+MAX_K_STEP = 0.15
 #: Newton steps per branch before the K goes to Arnoldi (from a good start it needs two or three).
 NEWTON_ITERATIONS = 8
 #: The sweep's Newton stops once the next step is predicted below this (relative): the accuracy of
@@ -73,6 +78,13 @@ MAX_MOVE = 0.05
 #: strongly damped branches of the 20-element cantilever turn to a MAC of 0.81-0.93 over a 10 % step
 #: of K, and Newton lands on Arnoldi's roots there.)
 CONTINUATION_MAC = 0.5
+#: A branch whose root's shape correlates with its prediction's by less than this (MAC; the
+#: tracking's confidence) is not identified by the prediction: Arnoldi's matching then chooses
+#: among the roots near it by their distance to the prediction, which Newton does not see.
+#: (Multi-pylon bridge, 3 pylons, r = 2: at K = 0.113 a branch's MAC with its prediction is 1e-4
+#: for both the continued root and Arnoldi's, 1 % apart; at K = 0.2315 Arnoldi's matching moves a
+#: branch with MAC 0.05 to another root, MAC 0.73.)
+PREDICTION_MAC = 0.5
 #: A branch whose root lies more than this fraction of |hat lambda| from its prediction, and whose
 #: cost against it (:func:`match_cost`) rises from the K before, is losing its prediction: another
 #: root, one Newton does not follow, may match it better now, and the Arnoldi search decides.
@@ -123,7 +135,7 @@ class PencilNewton:
         # overwritten at each step: no sparse additions, conversions or format checks
         self._T = pencil.matrix(np.array(mass_values, dtype=complex))
         self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
-        self.factorizations = 0
+        self.factorizations, self.lu = 0, None
 
     def factorize(self, lam):
         """The sparse LU of ``T(lam)`` (SUPERLU_OPTIONS); RuntimeError if exactly singular."""
@@ -135,10 +147,13 @@ class PencilNewton:
         self.lu = lu
         return lu
 
-    def left_vector(self, x):
-        """An approximate left eigenvector ``y`` (``y^H T(lambda) ~ 0``) of the pair just found: one
-        step of inverse iteration with the last factorization (at the last Newton iterate, within
-        about a step of the eigenvalue), from ``conj(x)`` (exact for a complex-symmetric T)."""
+    def left_vector(self, lam, x):
+        """An approximate left eigenvector ``y`` (``y^H T(lambda) ~ 0``) of the pair ``(lam, x)`` just
+        found: one step of inverse iteration with the last factorization (at the last Newton
+        iterate, within about a step of the eigenvalue; at ``lam`` moved by a rounding-sized
+        amount when there is none), from ``conj(x)`` (exact for a complex-symmetric T)."""
+        if self.lu is None:
+            self.factorize(lam * (1 + 1e-10))
         y = self.lu.solve(np.conj(x), trans="H")
         return y / np.linalg.norm(y)
 
@@ -206,12 +221,13 @@ class ContinuationStrategy:
     def solve(self, K, lam_p, shapes_p, counts):
         """``[(lam, X, error)]`` per K of the block (``lam_p`` (nK, n_b), ``shapes_p`` (nK, n, n_b));
         ``counts["continued"]`` and ``["arpack"]`` say how each K was solved, ``failures`` why
-        each K after the first that went to Arnoldi did."""
+        each K after the first that went to Arnoldi did (a K more than MAX_K_STEP from the one
+        before goes there without trying)."""
         parts, previous = [], None
         self.failures = []
         for j, k in enumerate(K):
             found = None
-            if previous is not None:
+            if previous is not None and abs(k - previous["K"]) <= MAX_K_STEP * previous["K"]:
                 found = self.continued(float(k), lam_p[j], shapes_p[j], previous)
                 if found is None:
                     self.failures.append((float(k), self.failure))
@@ -290,7 +306,10 @@ class ContinuationStrategy:
             mac = abs(np.vdot(X0[:, b], X[:, b])) ** 2
             if mac < CONTINUATION_MAC:
                 return self._fail(f"shape left its start (branch {b}: MAC {mac:.3g})")
-            cost = match_cost(lam[b:b + 1], X[:, b:b + 1], lam_p[b:b + 1], shapes_p[:, b:b + 1])[0]
+            mac_p = abs(np.vdot(shapes_p[:, b], X[:, b])) ** 2
+            if mac_p < PREDICTION_MAC:
+                return self._fail(f"not identified by its prediction (branch {b}: MAC {mac_p:.3g})")
+            cost = (1.0 - mac_p) + abs(lam_p[b] - lam[b]) / abs(lam_p[b])  # match_cost of this branch
             distance = abs(lam[b] - lam_p[b])
             if (distance > SAFE_COST * abs(lam_p[b]) and cost > COST_RISE * cost_before[b]) or \
                     np.any(np.abs(self.others - lam_p[b]) < distance):

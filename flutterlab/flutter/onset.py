@@ -41,7 +41,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .continuation import PencilNewton
-from .eigen import newton_eigenpair, pair_error, problem_matrices
+from .eigen import NEWTON_ITERATIONS, newton_eigenpair, pair_error, problem_matrices
 from .sparse import RESIDUAL_TOLERANCE, backward_error
 from .tracking import Tracked, mac_matrix
 
@@ -118,30 +118,40 @@ def interpolated_crossings(tracked: Tracked, B_ref: float) -> list[Crossing]:
 
 def _pencil_newton(problem, K, lam_guess, reference):
     """Newton on the pencil's value arrays (:class:`.continuation.PencilNewton`) with
-    :func:`.eigen.newton_eigenpair`'s residual check: ``(lam, x, newton)`` or None."""
+    :func:`.eigen.newton_eigenpair`'s iteration limit and residual check: ``((lam, x), newton)``,
+    or ``(None, newton)``."""
     pencil = problem.pencil
     mass_values = pencil.mass_values(float(K))
     newton = PencilNewton(pencil, mass_values)
-    pair = newton.solve(lam_guess, reference)
+    pair = newton.solve(lam_guess, reference, iterations=NEWTON_ITERATIONS)
     if pair is None:
-        return None
+        return None, newton
     mats, norms = pencil.coefficients(float(K), mass_values)
     if not backward_error(mats, norms, np.array([pair[0]]), pair[1][:, None])[0] <= RESIDUAL_TOLERANCE:
-        return None
-    return pair[0], pair[1], newton
+        return None, newton
+    return pair[:2], newton
 
 
 def _newton_on_branch(problem, K, lam_guess, reference, with_solver=False):
     """The branch's pair at K by Newton from ``lam_guess`` and the branch's ``reference`` vector, or
     None when Newton fails or leaves the branch (MAC below NEWTON_MAC); with ``with_solver`` also
-    the :class:`.continuation.PencilNewton` that found it (None for a problem without a pencil)."""
+    a :class:`.continuation.PencilNewton` holding a factorization near the pair (None for a problem
+    without a pencil).
+
+    The direct problem's T(lambda) is assembled from the pencil's value arrays (no sparse additions);
+    where that Newton does not converge -- an eigenvalue determined only to round-off far above
+    NEWTON_TOLERANCE, where the steps stagnate at random -- :func:`.eigen.newton_eigenpair`, as before.
+    """
     reference = np.asarray(reference, dtype=complex)
+    solver = None
     if hasattr(problem, "pencil"):
-        # the direct problem: T(lambda) from the pencil's value arrays, no sparse additions
-        found = _pencil_newton(problem, K, lam_guess, reference)
-        pair, solver = (None, None) if found is None else (found[:2], found[2])
+        pair, solver = _pencil_newton(problem, K, lam_guess, reference)
+        if pair is None:
+            pair = newton_eigenpair(*problem_matrices(problem, K), lam_guess, reference)
+            if pair is not None and with_solver:
+                solver.lu = None  # the left vector of the derivative: a factorization at the pair
     else:
-        pair, solver = newton_eigenpair(*problem_matrices(problem, K), lam_guess, reference), None
+        pair = newton_eigenpair(*problem_matrices(problem, K), lam_guess, reference)
     if pair is None or not pair[0].imag > 0:
         return None
     if mac_matrix(reference[:, None] / np.linalg.norm(reference), pair[1][:, None])[0, 0] < NEWTON_MAC:
@@ -175,7 +185,7 @@ def eigenvalue_derivative(problem, K, lam, x, solver) -> complex:
     r"""``d lambda / dK`` of the pair ``(lam, x)`` at K (module docstring): the left vector from the
     Newton solver's last factorization, ``dA_ae / dK`` from the pencil (a central difference)."""
     pencil = problem.pencil
-    y = solver.left_vector(x)
+    y = solver.left_vector(lam, x)
     mats, _ = pencil.coefficients(float(K), solver.mass_values)
     dmass = pencil.matrix(pencil.mass_derivative_values(float(K)))
     numerator = y.conj() @ (dmass @ x) * lam * lam
