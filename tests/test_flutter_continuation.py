@@ -194,16 +194,18 @@ def test_newton_in_k_onsets_are_brents_to_a_tight_tolerance(monkeypatch):
         newton = onset.refine(onset.Crossing(**{**crossing.__dict__}), problem, problem.B_ref)
         brent = onset.refine(onset.Crossing(**{**crossing.__dict__}), WithoutPencil(problem), problem.B_ref)
         assert newton.refined and brent.refined
-        assert newton.U == pytest.approx(brent.U, rel=1e-12)
-        assert newton.omega == pytest.approx(brent.omega, rel=1e-12)
+        # sigma(K) is known to the eigenvalue's accuracy (a few 1e-13 of |lambda| here), which sets
+        # how well any two root finders on it can agree: to a few 1e-12 in U
+        assert newton.U == pytest.approx(brent.U, rel=1e-11)
+        assert newton.omega == pytest.approx(brent.omega, rel=1e-11)
         assert abs(newton.sigma) < 1e-12 * newton.omega
     np.testing.assert_allclose(np.sort(result.onsets["U"]), np.sort([
-        onset.refine(onset.Crossing(**{**c.__dict__}), problem, problem.B_ref).U for c in crossings]), rtol=1e-12)
+        onset.refine(onset.Crossing(**{**c.__dict__}), problem, problem.B_ref).U for c in crossings]), rtol=1e-11)
 
 
 def test_the_onsets_agree_with_the_dense_solvers():
     model = cantilever(30)
-    grid = np.geomspace(0.3, 2.0, 12)
+    grid = np.geomspace(0.3, 2.0, 20)  # steps of 10.5 %, as the default grid's: continued
     dense = direct(model, damping=0.005, K=grid, solver="dense")
     sparse = direct(model, damping=0.005, K=grid, solver="sparse")
     assert sparse.problem.counts["continued"] > 0
