@@ -52,6 +52,10 @@ K_TOLERANCE = 1e-10
 NEWTON_K_TOLERANCE = 1e-13
 NEWTON_K_FINAL = 1e-7
 NEWTON_K_ITERATIONS = 12
+#: ... and only where sigma is zero to this fraction of |lambda| (it reaches round-off): a
+#: "crossing" where the continued branch jumps between two roots (a tracking discontinuity) has none,
+#: and is left to Brent's method, which ends on the jump as before.
+SIGMA_CONVERGED = 1e-9
 #: A Newton-continued eigenvector must correlate with the branch's by this much (MAC).
 NEWTON_MAC = 0.9
 #: Halvings of a continuation step before the continuation gives up.
@@ -227,7 +231,7 @@ def _newton_in_K(crossing, problem, found):
             high = (K, sigma)
         step = -sigma / derivative.real if derivative.real != 0 else np.inf
         if abs(step) <= NEWTON_K_TOLERANCE * K:
-            return K
+            return K if abs(sigma) <= SIGMA_CONVERGED * abs(lam) else None
         lo, hi = sorted((low[0], high[0]))
         following = K + step
         if not lo < following < hi:
@@ -236,11 +240,19 @@ def _newton_in_K(crossing, problem, found):
         if abs(step) <= NEWTON_K_FINAL * K:
             # the step is the error of K to first order: after it, what is left is about its square
             result = _newton_on_branch(problem, following, lam + derivative * step, x, with_solver=True)
-            if result is not None:
+            if result is not None and abs(result[0][0].real) <= SIGMA_CONVERGED * abs(result[0][0]):
                 found[following] = result[0]
                 return following
         K = following
     return None
+
+
+class _Classic:
+    """A problem's matrices without its pencil: :func:`_newton_on_branch` then uses
+    :func:`.eigen.newton_eigenpair` on the sparse matrices."""
+
+    def __init__(self, problem):
+        self.matrices = lambda K: problem_matrices(problem, K)
 
 
 def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
@@ -254,9 +266,15 @@ def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
     class Lost(Exception):
         pass
 
+    # Brent's method continues the pair as before Newton's method on sigma(K) existed (sparse
+    # additions, :func:`.eigen.newton_eigenpair`): where it is needed, sigma(K) has no zero on one
+    # root -- the continued branch jumps between two -- and Brent's method ends on the jump, which
+    # depends on how each trial's Newton lands
+    classic = _Classic(problem)
+
     def branch_sigma(K):
         if K not in found:
-            pair = continue_pair(problem, start, end, K)
+            pair = continue_pair(classic, start, end, K)
             if pair is None:
                 raise Lost
             found[K] = pair
