@@ -94,7 +94,7 @@ PREDICTION_MAC = 0.5
 #: predictions loosely by shape (MAC 0.9) but within 0.3 % in eigenvalue, their costs rising by up
 #: to 3x from K to K, and keep their roots: Arnoldi finds the same at every K.)  So is a branch
 #: with a natural root not followed nearer its prediction than its own root.
-SAFE_COST = 0.02
+SAFE_COST = 0.05
 #: "Rising": by more than this factor (the loosely followed branches' costs drift by a few tenths of a
 #: per cent from K to K; the change above rose by 5 %).
 COST_RISE = 1.01
@@ -110,8 +110,21 @@ PREDICTED_MAC = 0.5
 #: SuperLU without its column ordering (COLAMD) and equilibration: on these small banded matrices
 #: those are most of its time (measured at 244 DOFs: 0.20 against 0.59 ms per LU; 964 DOFs 0.82
 #: against 2.4 ms), while the model's node numbering keeps the fill within 10-40 % of COLAMD's.
-#: Partial pivoting is kept, and every root's residual is checked anyway.
+#: Partial pivoting is kept, and every root's residual is checked anyway.  The refinement of the
+#: crossings does not use them: on the 2,452-DOF asymmetric bridge the eigenvalues they give carry an
+#: error estimate 2-7 times SuperLU's default's (4e-10 against 7e-11), and onsets need those digits.
 SUPERLU_OPTIONS = {"permc_spec": "NATURAL", "options": {"Equil": False}}
+
+
+def _turn(previous, X, K) -> np.ndarray:
+    """d x / dK of each branch's unit vector across the continued step from ``previous`` to ``X``
+    at K (the vector before turned to the phase of the one after): the start vectors are
+    extrapolated linearly, as the eigenvalues are."""
+    before = np.asarray(previous["X"][:, previous["order"]], dtype=complex)
+    X = np.asarray(X, dtype=complex)
+    phase = np.einsum("ib,ib->b", before.conj(), X)
+    before = before * (phase / np.maximum(np.abs(phase), np.finfo(float).tiny))
+    return (X - before) / (K - previous["K"])
 
 
 def match_cost(lam, X, lam_p, shapes_p) -> np.ndarray:
@@ -125,12 +138,14 @@ class PencilNewton:
     """Newton's method on one eigenpair of ``T(lambda) = lambda^2 Mt + lambda C + K_s`` at one K,
     assembled from the pencil's value arrays (:class:`.sparse.SparsePencil`).
 
-    ``mass_values``: those of ``Mt = M + A_ae(K)`` on the pattern; ``mats``: the csc matrices
-    ``(Mt, C, K_s)`` for the products.
+    ``mass_values``: those of ``Mt = M + A_ae(K)`` on the pattern; ``options``: SuperLU's
+    (default SUPERLU_OPTIONS; ``{}`` for its own ordering and equilibration, the accurate choice for
+    the refinement of a crossing on a large model).
     """
 
-    def __init__(self, pencil, mass_values):
+    def __init__(self, pencil, mass_values, options=None):
         self.pencil, self.mass_values = pencil, mass_values
+        self.options = SUPERLU_OPTIONS if options is None else options
         # T(lambda) and T'(lambda) = 2 lambda Mt + C as two csc matrices whose values are
         # overwritten at each step: no sparse additions, conversions or format checks
         self._T = pencil.matrix(np.array(mass_values, dtype=complex))
@@ -142,7 +157,7 @@ class PencilNewton:
         pencil = self.pencil
         np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._T.data)
         self._T.data += pencil.Ks
-        lu = spla.splu(self._T, **SUPERLU_OPTIONS)
+        lu = spla.splu(self._T, **self.options)
         self.factorizations += 1
         self.lu = lu
         return lu
@@ -243,7 +258,8 @@ class ContinuationStrategy:
             previous = {"K": float(k), "lam": found[0], "X": found[1], "lam_p": lam_p[j], "shapes_p": shapes_p[j],
                         "drift": drift, "order": None, "cost": match_cost(found[0], found[1], lam_p[j], shapes_p[j]),
                         "slope": None if not continued else
-                        (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"])}
+                        (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"]),
+                        "turn": None if not continued else _turn(previous, found[1], float(k))}
             parts.append(found)
         return parts
 
@@ -268,6 +284,8 @@ class ContinuationStrategy:
         if previous["slope"] is not None:
             drift = drift + previous["slope"][order] * (K - previous["K"])
         X0 = np.asarray(previous["X"][:, order], dtype=complex)
+        if previous.get("turn") is not None:
+            X0 = X0 + previous["turn"][:, order] * (K - previous["K"])
         return lam_p + drift, X0 / np.linalg.norm(X0, axis=0), order
 
     def continued(self, K, lam_p, shapes_p, previous):

@@ -126,7 +126,7 @@ def _pencil_newton(problem, K, lam_guess, reference):
     or ``(None, newton)``."""
     pencil = problem.pencil
     mass_values = pencil.mass_values(float(K))
-    newton = PencilNewton(pencil, mass_values)
+    newton = PencilNewton(pencil, mass_values, options={})  # SuperLU's ordering and equilibration
     pair = newton.solve(lam_guess, reference, iterations=NEWTON_ITERATIONS)
     if pair is None:
         return None, newton
