@@ -13,9 +13,10 @@ axis whose neighbours are known in advance: the followed branches' eigenvalues a
 by the reduced (modal) problem on the followed modes (:class:`flutterlab.flutter.predictor.
 ModalPredictor`), the other roots near them are the next natural modes and the mirror roots
 ``-i omega`` of the lowest ones, all counted from the natural frequencies.  Per-branch
-continuation (Newton from each branch's predicted eigenvalue) was the alternative: it needs
+continuation (Newton from each branch's root at the K before) is the alternative: it needs
 ``n_b`` factorizations (times Newton steps) per K instead of one, and can jump between two
-close branches; it is used only to refine one critical eigenpair (:mod:`.onset`).
+close branches; below PROJECTED_DOF it solves a block's K after the first, checked against such
+jumps (:mod:`.continuation`), and this search is the block's first K and the fallback.
 
 The first companion linearization of ``T(lambda) = lambda^2 Mt + lambda C + K_s``
 (``Mt = M + A_ae(K)``), ``A z = lambda B z`` with

@@ -17,8 +17,9 @@ At each K the roots that continue the followed natural modes are found, matched 
 frequency and shape to the reduced problem on those modes (:class:`.predictor.ModalPredictor`):
 densely (every root of the companion matrix, :mod:`.dense`; models below AUTO_SPARSE_DOF DOFs,
 and the reference) or sparsely (from PROJECTED_DOF DOFs, Eq. 14 projected on the natural modes
-and expanded by inverse iteration until its roots converge, :mod:`.projected`; below, and where
-that fails, shift-invert Arnoldi with one sparse LU per K and shift, :mod:`.arnoldi`).  What the
+and expanded by inverse iteration until its roots converge, :mod:`.projected`; below, each branch
+continued by Newton from the K before inside a block, :mod:`.continuation`; at a block's first K and
+wherever either fails, shift-invert Arnoldi with one sparse LU per K and shift, :mod:`.arnoldi`).  What the
 strategies share -- the sparse pencil, its factorization and the residual checks -- is
 :mod:`.sparse`'s, the verification of every root :mod:`.roots`'.  The K loop does not depend on
 how it is solved.
