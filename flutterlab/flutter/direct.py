@@ -104,8 +104,9 @@ class DirectProblem:
     starting basis of the sparse solver's projected path, :mod:`.projected`; default ``followed``).
 
     ``solver="dense"``: :class:`.dense.DenseStrategy` for every block of K.  ``solver="sparse"``:
-    per K, :class:`.projected.ProjectedStrategy` from PROJECTED_DOF DOFs, and
-    :class:`.arnoldi.ArnoldiStrategy` below and wherever that does not converge.
+    per K, :class:`.projected.ProjectedStrategy` from PROJECTED_DOF DOFs, below
+    :class:`.continuation.ContinuationStrategy` (blocks of CONTINUATION_BLOCK_K), and
+    :class:`.arnoldi.ArnoldiStrategy` at a block's first K (below) and wherever either fails.
     """
 
     def __init__(self, asm, terms, rho, rayleigh, B_ref, followed, natural, solver, natural_shapes=None):
