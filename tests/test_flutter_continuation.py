@@ -16,8 +16,8 @@ import pytest
 from flutterlab.flutter import continuation, direct
 from flutterlab.flutter.continuation import ContinuationStrategy, PencilNewton
 from flutterlab.flutter.direct import direct_problem
-from flutterlab.flutter.eigen import companion_roots, newton_eigenpair
-from flutterlab.flutter.sparse import RESIDUAL_TOLERANCE, backward_error
+from flutterlab.flutter.eigen import companion_roots, newton_eigenpair, pair_error
+from flutterlab.flutter.sparse import ERROR_SAFETY, RESIDUAL_TOLERANCE, backward_error
 
 from test_flutter_direct import cantilever
 
@@ -198,7 +198,10 @@ def test_newton_in_k_onsets_are_brents_to_a_tight_tolerance(monkeypatch):
         # how well any two root finders on it can agree: to a few 1e-12 in U
         assert newton.U == pytest.approx(brent.U, rel=1e-11)
         assert newton.omega == pytest.approx(brent.omega, rel=1e-11)
-        assert abs(newton.sigma) < 1e-12 * newton.omega
+        # sigma is zero to the refined pair's own error (ERROR_SAFETY times its estimate)
+        lam = newton.sigma + 1j * newton.omega
+        error = pair_error(*problem.matrices(newton.K), lam, newton.vector)[1]
+        assert abs(newton.sigma) <= max(ERROR_SAFETY * error, 1e-13 * newton.omega)
     np.testing.assert_allclose(np.sort(result.onsets["U"]), np.sort([
         onset.refine(onset.Crossing(**{**c.__dict__}), problem, problem.B_ref).U for c in crossings]), rtol=1e-11)
 
