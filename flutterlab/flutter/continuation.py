@@ -3,20 +3,23 @@ from the branch's root at the K before, Arnoldi where that is not safe.
 
 Why.  Below PROJECTED_DOF DOFs shift-invert Arnoldi (:mod:`.arnoldi`) cost about 0.09 s per K on
 the 244-DOF three-span bridge, almost all of it ARPACK's orthogonalization and restarts on 2n-vectors
-(3 shifts of about 31 roots each).  Inside a block of K (:data:`.direct.BLOCK_K`) each branch's
-root at ``K_{j-1}`` is an excellent start for its root at ``K_j``: Newton's method on the one
-eigenpair (Ruhe's nonlinear inverse iteration, :func:`newton_eigenpair`) then converges
-quadratically in about two steps, one sparse LU of ``T(lambda)`` each (about 0.5 ms at 244 DOFs)
--- about 60 LUs per K instead of ARPACK's 12,000 reverse-communication steps per sweep.
+(3 shifts of about 31 roots each).  Inside a block of K (:data:`.direct.CONTINUATION_BLOCK_K`)
+each branch's root at ``K_{j-1}`` is an excellent start for its root at ``K_j``: Newton's method on
+the one eigenpair (Ruhe's nonlinear inverse iteration, :func:`.eigen.newton_eigenpair`) then
+converges in two or three steps, one sparse LU of ``T(lambda)`` each (about 0.2 ms at 244 DOFs
+with SUPERLU_OPTIONS): about 70 LUs and 27 ms per K (measured, loaded machine scaled to idle)
+against ARPACK's ~85 ms.
 
 Start.  The branch's root at ``K_{j-1}`` moved by what the predictor (the reduced problem on the
 followed modes, :class:`.predictor.ModalPredictor`) says it moves:
 
-.. math::  \lambda^{(0)}_b(K_j) = \lambda_b(K_{j-1}) + \hat\lambda_b(K_j) - \hat\lambda_b(K_{j-1}),
-           \qquad x^{(0)}_b = x_b(K_{j-1}),
+.. math::  \lambda^{(0)}_b(K_j) = \hat\lambda_b(K_j) + d_b(K_{j-1}) + d_b'\,(K_j - K_{j-1}),
+           \qquad d_b = \lambda_b - \hat\lambda_b,
 
-so that only the change of the modal truncation's error over one step is left to Newton (the
-predicted columns are matched between the two K by shape first: their order is by frequency).
+with ``d_b'`` the truncation error's slope across the step before when that step was continued
+(else 0), and ``x^{(0)}_b`` the vector at ``K_{j-1}`` extrapolated the same way (phase-aligned):
+only the change of the modal truncation's error is left to Newton (the predicted columns are
+matched between the two K by shape first: their order is by frequency).
 
 Why it is safe.  Newton converges to *a* root near its start, and "can jump between two close
 branches" (the reason the Arnoldi search is complete).  So a K is accepted only if every branch
@@ -24,13 +27,13 @@ passes each of these checks, and solved by :class:`.arnoldi.ArnoldiStrategy` oth
 first K of every block, which has no K before it inside the block: blocks never depend on each
 other, so the results are bitwise the same on a cluster):
 
-- Newton converged (quadratically, :data:`NEWTON_ITERATIONS` steps at most) to a finite pair;
+- the K is within MAX_K_STEP of the one before, and the predicted columns match between them;
+- Newton converged (:data:`NEWTON_ITERATIONS` steps at most) to a finite pair;
 - the root is nearer its own start than any other start (another followed branch, a mirror root,
   a natural root not followed) and moved by less than :data:`MAX_MOVE` ``|lambda|``: a root found
   nearer another start belongs to another branch;
 - the shape correlates with its start: ``MAC(x_b, x^{(0)}_b) >= CONTINUATION_MAC``;
-- no two branches found the same root (MAC between two found shapes above :data:`DISTINCT_MAC`
-  or eigenvalues equal to DISTINCT relative);
+- no two branches found the same root (eigenvalues equal to :data:`DISTINCT` relative);
 - the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
   (:func:`.matching.select_continuing` among them gives the identity);
 - every root's shape correlates with its prediction's (MAC at least :data:`PREDICTION_MAC`), and
