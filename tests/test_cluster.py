@@ -234,10 +234,19 @@ def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, rea
     # the sparse sweep (Arnoldi at 48 DOFs: about 0.5 s per block), one worker killed in the middle
     reference = direct(model, solver="sparse")
     outcome = {}
-    thread = threading.Thread(target=lambda: outcome.update(result=direct(model, solver="sparse", client=client)))
+
+    def solve():
+        try:
+            outcome["result"] = direct(model, solver="sparse", client=client)
+        except Exception as error:  # reported below, with the test's failure
+            outcome["error"] = error
+
+    thread = threading.Thread(target=solve)
     thread.start()
     killed = _kill_a_busy_worker(client, workers, "flutterlab-sweep")
     thread.join(timeout=120)
+    assert not thread.is_alive(), "the sweep did not finish within 120 s of the kill"
+    assert "error" not in outcome, repr(outcome.get("error"))
     assert killed is not None, "no task was running when the first one finished"
     assert workers[killed].poll() is not None and len(client.nthreads()) == 1
     assert_same_result(reference, outcome["result"])  # complete: Dask re-ran the lost block elsewhere

@@ -17,8 +17,9 @@ At each K the roots that continue the followed natural modes are found, matched 
 frequency and shape to the reduced problem on those modes (:class:`.predictor.ModalPredictor`):
 densely (every root of the companion matrix, :mod:`.dense`; models below AUTO_SPARSE_DOF DOFs,
 and the reference) or sparsely (from PROJECTED_DOF DOFs, Eq. 14 projected on the natural modes
-and expanded by inverse iteration until its roots converge, :mod:`.projected`; below, and where
-that fails, shift-invert Arnoldi with one sparse LU per K and shift, :mod:`.arnoldi`).  What the
+and expanded by inverse iteration until its roots converge, :mod:`.projected`; below, each branch
+continued by Newton from the K before inside a block, :mod:`.continuation`; at a block's first K and
+wherever either fails, shift-invert Arnoldi with one sparse LU per K and shift, :mod:`.arnoldi`).  What the
 strategies share -- the sparse pencil, its factorization and the residual checks -- is
 :mod:`.sparse`'s, the verification of every root :mod:`.roots`'.  The K loop does not depend on
 how it is solved.
@@ -37,6 +38,7 @@ from ..modes import Modes
 from . import inputs, plausibility
 from .analysis import run
 from .arnoldi import ArnoldiStrategy
+from .continuation import ContinuationStrategy
 from .dense import DenseStrategy
 from .eigen import OVERDAMPED_RATIO, Eigen
 from .inputs import SOLVERS, DirectInputs  # noqa: F401 (SOLVERS: re-export)
@@ -66,6 +68,9 @@ EXTRA_MODES = 10
 #: A cold start costs about a third more LUs: 8 K per block keep about 90 % of the warm start's
 #: saving and leave 11 tasks to balance for 89 K.
 BLOCK_K = 8
+#: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.08 s
+#: at 244 DOFs), each further one Newton steps (about 0.03 s): longer blocks, fewer searches.
+CONTINUATION_BLOCK_K = 16
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -99,8 +104,9 @@ class DirectProblem:
     starting basis of the sparse solver's projected path, :mod:`.projected`; default ``followed``).
 
     ``solver="dense"``: :class:`.dense.DenseStrategy` for every block of K.  ``solver="sparse"``:
-    per K, :class:`.projected.ProjectedStrategy` from PROJECTED_DOF DOFs, and
-    :class:`.arnoldi.ArnoldiStrategy` below and wherever that does not converge.
+    per K, :class:`.projected.ProjectedStrategy` from PROJECTED_DOF DOFs, below
+    :class:`.continuation.ContinuationStrategy` (blocks of CONTINUATION_BLOCK_K), and
+    :class:`.arnoldi.ArnoldiStrategy` at a block's first K (below) and wherever either fails.
     """
 
     def __init__(self, asm, terms, rho, rayleigh, B_ref, followed, natural, solver, natural_shapes=None):
@@ -118,9 +124,11 @@ class DirectProblem:
         self.vector_dtype = complex if self.n < SINGLE_PRECISION_DOF else np.complex64
         # how the sparse solver's K were solved: projected or by Arnoldi, with the projected
         # path's expansions and sparse LUs in all (benchmarks and tests read them)
-        self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0}
+        self.counts = {"projected": 0, "arpack": 0, "expansions": 0, "factorizations": 0, "continued": 0}
         # decided here, so that it travels with the problem to a cluster's workers
         self.projecting = solver == "sparse" and self.n >= PROJECTED_DOF
+        # below PROJECTED_DOF: Newton from the K before inside a block, Arnoldi where unsafe (:mod:`.continuation`)
+        self.continuing = solver == "sparse" and not self.projecting
         if solver == "sparse":
             # sparse, never n x n dense: mass_stack gives a list of sparse matrices (see there)
             self.mass, self.damping, self.stiffness = asm.M.tocsc(), damping, asm.K.tocsc()
@@ -128,6 +136,7 @@ class DirectProblem:
                                                followed if natural_shapes is None else natural_shapes, followed,
                                                self.vector_dtype)
             self.arnoldi = ArnoldiStrategy(self.pencil, natural, self.rayleigh, self.vector_dtype)
+            self.continuation = ContinuationStrategy(self.pencil, self.arnoldi, self.vector_dtype)
             self.chunk = BLOCK_K
         if solver == "dense":
             self.dense = DenseStrategy(asm, damping, aero, self.weights, rho, self.pencil, self.vector_dtype)
@@ -162,7 +171,9 @@ class DirectProblem:
     def blocks(self, K) -> list:
         """The K of a sweep cut into the blocks :meth:`solve_block` solves, each a task on a cluster,
         the same serially: as few blocks of consecutive K as hold at most BLOCK_K each (fewer when
-        memory limits the dense stack), their sizes differing by one at most.
+        memory limits the dense stack; CONTINUATION_BLOCK_K below PROJECTED_DOF, where the
+        continuation strategy solves each block's first K by Arnoldi), their sizes differing by one
+        at most.
 
         Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
         the sweep waits for the last: the 41 K of the default grid as 8, 8, 8, 8, 8 and 1 K took three
@@ -170,7 +181,7 @@ class DirectProblem:
         depends on the number of K only, never on the workers, so the roots stay the serial ones.
         """
         K = np.asarray(K, dtype=float)
-        size = min(self.chunk, BLOCK_K)
+        size = CONTINUATION_BLOCK_K if self.continuing else min(self.chunk, BLOCK_K)
         return list(np.array_split(K, -(-len(K) // size))) if len(K) else []
 
     def solve_block(self, K) -> tuple[Eigen, dict]:
@@ -184,6 +195,11 @@ class DirectProblem:
         counts = dict.fromkeys(self.counts, 0)
         if self.solver == "dense":
             return self.dense.solve(K, lam_p, self.predictor.shapes_of(y_p)), counts
+        if self.continuing:
+            shapes = np.stack([self.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(K))])
+            parts = self.continuation.solve(K, lam_p, shapes, counts)
+            return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
+                         np.stack([p[2] for p in parts])), counts
         parts, warm = [], None
         for j, k in enumerate(K):
             found = self.projected.solve(k, lam_p[j], y_p[j], warm) if self.projecting else None

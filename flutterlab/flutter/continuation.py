@@ -1,0 +1,363 @@
+r"""The continuation strategy of the sparse direct solver below PROJECTED_DOF DOFs: per-branch Newton
+from the branch's root at the K before, Arnoldi where that is not safe.
+
+Why.  Below PROJECTED_DOF DOFs shift-invert Arnoldi (:mod:`.arnoldi`) cost about 0.09 s per K on
+the 244-DOF three-span bridge, almost all of it ARPACK's orthogonalization and restarts on 2n-vectors
+(3 shifts of about 31 roots each).  Inside a block of K (:data:`.direct.CONTINUATION_BLOCK_K`)
+each branch's root at ``K_{j-1}`` is an excellent start for its root at ``K_j``: Newton's method on
+the one eigenpair (Ruhe's nonlinear inverse iteration, :func:`.eigen.newton_eigenpair`) then
+converges in two or three steps, one sparse LU of ``T(lambda)`` each (about 0.2 ms at 244 DOFs
+with SUPERLU_OPTIONS): about 70 LUs and 27 ms per K (measured, loaded machine scaled to idle)
+against ARPACK's ~85 ms.
+
+Start.  The branch's root at ``K_{j-1}`` moved by what the predictor (the reduced problem on the
+followed modes, :class:`.predictor.ModalPredictor`) says it moves:
+
+.. math::  \lambda^{(0)}_b(K_j) = \hat\lambda_b(K_j) + d_b(K_{j-1}) + d_b'\,(K_j - K_{j-1}),
+           \qquad d_b = \lambda_b - \hat\lambda_b,
+
+with ``d_b'`` the truncation error's slope across the step before when that step was continued
+(else 0), and ``x^{(0)}_b`` the vector at ``K_{j-1}`` extrapolated the same way (phase-aligned):
+only the change of the modal truncation's error is left to Newton (the predicted columns are
+matched between the two K by shape first: their order is by frequency).
+
+Why it is safe.  Newton converges to *a* root near its start, and "can jump between two close
+branches" (the reason the Arnoldi search is complete).  So a K is accepted only if every branch
+passes each of these checks, and solved by :class:`.arnoldi.ArnoldiStrategy` otherwise (as is the
+first K of every block, which has no K before it inside the block: blocks never depend on each
+other, so the results are bitwise the same on a cluster):
+
+- the K is within MAX_K_STEP of the one before, and the predicted columns match between them;
+- Newton converged (:data:`NEWTON_ITERATIONS` steps at most) to a finite pair;
+- the root is nearer its own start than any other start (another followed branch, a mirror root,
+  a natural root not followed) and moved by less than :data:`MAX_MOVE` ``|lambda|``: a root found
+  nearer another start belongs to another branch;
+- the shape correlates with its start: ``MAC(x_b, x^{(0)}_b) >= CONTINUATION_MAC``;
+- no two branches found the same root (eigenvalues equal to :data:`DISTINCT` relative);
+- the found roots are the ones the Arnoldi strategy's matching would assign to the predictions
+  (:func:`.matching.select_continuing` among them gives the identity);
+- every root's shape correlates with its prediction's (MAC at least :data:`PREDICTION_MAC`), and
+  no branch whose root lies far from its prediction (:data:`SAFE_COST`) matches it worse than at
+  the K before, and none has a natural root not followed nearer its prediction than its own root:
+  there a root Newton does not follow may be overtaking it;
+- the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
+
+Every accepted root then passes :func:`.roots.checked_roots` (the error estimate
+:func:`.sparse.error_estimate` from its own residual; polished where its damping's sign is not
+resolved), as the Arnoldi strategy's do.
+
+``T(lambda)`` and ``T'(lambda) x`` are assembled from the pencil's value arrays on one pattern
+(:class:`.sparse.SparsePencil`): no sparse additions or conversions in the Newton loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .eigen import NEWTON_TOLERANCE, STAGNATION
+from .matching import select_continuing
+from .roots import checked_roots
+from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
+
+#: A K is continued from the K before only this close (relative): the default grid's step is 10.8 %
+#: (41 points over a factor of 60), where the starts were measured; the re-solves' blocks join
+#: subdivisions of intervals far apart, and the first K of each subdivision is searched.
+MAX_K_STEP = 0.15
+#: Newton steps per branch before the K goes to Arnoldi (from a good start it needs two or three).
+NEWTON_ITERATIONS = 8
+#: The sweep's Newton stops once the next step is predicted below this (relative): the accuracy of
+#: the Arnoldi strategy's roots (ARPACK's tolerance 1e-10 on 1 / (lambda - s) leaves about 1e-12 of
+#: |lambda|; the two agree to 1e-12 on the three-span bridge).  The refinement's Newton goes on to
+#: :data:`.eigen.NEWTON_TOLERANCE`.  A root whose damping's sign this leaves unresolved is
+#: polished by :func:`.roots.checked_roots`, as Arnoldi's are.
+SWEEP_TOLERANCE = 1e-12
+#: A root must be nearer its own start than any other (another branch's, a mirror, a natural root
+#: not followed), and have moved by less than this fraction of its modulus (the starts' errors on
+#: the three-span bridge are below 1e-2 where the predictor follows the branch).
+MAX_MOVE = 0.05
+#: A continued shape must correlate with its start (MAC) by this much: the tracking's own confidence
+#: (:data:`.grid.MAC_CONFIDENCE`), above which it would join the two roots itself.  (Not 0.9: the
+#: strongly damped branches of the 20-element cantilever turn to a MAC of 0.81-0.93 over a 10 % step
+#: of K, and Newton lands on Arnoldi's roots there.)
+CONTINUATION_MAC = 0.5
+#: A branch whose root's shape correlates with its prediction's by less than this (MAC; the
+#: tracking's confidence) is not identified by the prediction: Arnoldi's matching then chooses
+#: among the roots near it by their distance to the prediction, which Newton does not see.
+#: (Multi-pylon bridge, 3 pylons, r = 2: at K = 0.113 a branch's MAC with its prediction is 1e-4
+#: for both the continued root and Arnoldi's, 1 % apart; at K = 0.2315 Arnoldi's matching moves a
+#: branch with MAC 0.05 to another root, MAC 0.73.)
+PREDICTION_MAC = 0.5
+#: A branch whose root lies more than this fraction of |hat lambda| from its prediction, and whose
+#: cost against it (:func:`match_cost`) rises from the K before, is losing its prediction: another
+#: root, one Newton does not follow, may match it better now, and the Arnoldi search decides.
+#: (Measured on the three-span bridge: between K = 1.10 and 1.22 the prediction of one branch moves
+#: to another root, the continued root 7 % away and its cost rising from 0.153 to 0.161, the other's
+#: falling to 0.10.  The strongly damped branches of the 20-element cantilever match their
+#: predictions loosely by shape (MAC 0.9) but within 0.3 % in eigenvalue, their costs rising by up
+#: to 3x from K to K, and keep their roots: Arnoldi finds the same at every K.)  So is a branch
+#: with a natural root not followed nearer its prediction than its own root.
+SAFE_COST = 0.05
+#: "Rising": by more than this factor (the loosely followed branches' costs drift by a few tenths of a
+#: per cent from K to K; the change above rose by 5 %).
+COST_RISE = 1.01
+#: Two branches' roots closer than this (relative) are one root found twice.  Not their shapes'
+#: MAC: distinct branches' shapes reach a (Euclidean) MAC of 0.9 on the three-span bridge (mixed
+#: translations and rotations); one root found twice agrees to about 1e-13.
+DISTINCT = 1e-9
+#: The predicted branches at two consecutive K are matched by shape; below this MAC (the tracking's
+#: confidence, :data:`.grid.MAC_CONFIDENCE`) the order of the predictions is ambiguous and the K
+#: goes to Arnoldi.  (A veering that passes is caught by the final matching against the predictions.)
+PREDICTED_MAC = 0.5
+
+#: SuperLU without its column ordering (COLAMD) and equilibration: on these small banded matrices
+#: those are most of its time (measured at 244 DOFs: 0.20 against 0.59 ms per LU; 964 DOFs 0.82
+#: against 2.4 ms), while the model's node numbering keeps the fill within 10-40 % of COLAMD's.
+#: Partial pivoting is kept, and every root's residual is checked anyway.  The refinement of the
+#: crossings does not use them: on the 2,452-DOF asymmetric bridge the eigenvalues they give carry an
+#: error estimate 2-7 times SuperLU's default's (4e-10 against 7e-11), and onsets need those digits.
+SUPERLU_OPTIONS = {"permc_spec": "NATURAL", "options": {"Equil": False}}
+
+
+def _turn(previous, X, K) -> np.ndarray:
+    """d x / dK of each branch's unit vector across the continued step from ``previous`` to ``X``
+    at K (the vector before turned to the phase of the one after): the start vectors are
+    extrapolated linearly, as the eigenvalues are."""
+    before = np.asarray(previous["X"][:, previous["order"]], dtype=complex)
+    X = np.asarray(X, dtype=complex)
+    phase = np.einsum("ib,ib->b", before.conj(), X)
+    before = before * (phase / np.maximum(np.abs(phase), np.finfo(float).tiny))
+    return (X - before) / (K - previous["K"])
+
+
+def match_cost(lam, X, lam_p, shapes_p) -> np.ndarray:
+    """Each branch's cost against its own prediction in :func:`.matching.select_continuing`'s
+    assignment: ``(1 - MAC) + |hat lambda - lambda| / |hat lambda|``."""
+    mac = np.abs(np.einsum("ib,ib->b", shapes_p.conj(), X)) ** 2
+    return (1.0 - mac) + np.abs(lam_p - lam) / np.abs(lam_p)
+
+
+class PencilNewton:
+    """Newton's method on one eigenpair of ``T(lambda) = lambda^2 Mt + lambda C + K_s`` at one K,
+    assembled from the pencil's value arrays (:class:`.sparse.SparsePencil`).
+
+    ``mass_values``: those of ``Mt = M + A_ae(K)`` on the pattern; ``options``: SuperLU's
+    (default SUPERLU_OPTIONS; ``{}`` for its own ordering and equilibration, the accurate choice for
+    the refinement of a crossing on a large model).
+    """
+
+    def __init__(self, pencil, mass_values, options=None):
+        self.pencil, self.mass_values = pencil, mass_values
+        self.options = SUPERLU_OPTIONS if options is None else options
+        # T(lambda) and T'(lambda) = 2 lambda Mt + C as two csc matrices whose values are
+        # overwritten at each step: no sparse additions, conversions or format checks
+        self._T = pencil.matrix(np.array(mass_values, dtype=complex))
+        self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
+        self.factorizations, self.lu = 0, None
+
+    def factorize(self, lam):
+        """The sparse LU of ``T(lam)`` (SUPERLU_OPTIONS); RuntimeError if exactly singular."""
+        pencil = self.pencil
+        np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._T.data)
+        self._T.data += pencil.Ks
+        lu = spla.splu(self._T, **self.options)
+        self.factorizations += 1
+        self.lu = lu
+        return lu
+
+    def left_vector(self, lam, x):
+        """An approximate left eigenvector ``y`` (``y^H T(lambda) ~ 0``) of the pair ``(lam, x)`` just
+        found: one step of inverse iteration with the last factorization (at the last Newton
+        iterate, within about a step of the eigenvalue; at ``lam`` moved by a rounding-sized
+        amount when there is none), from ``conj(x)`` (exact for a complex-symmetric T)."""
+        if self.lu is None:
+            self.factorize(lam * (1 + 1e-10))
+        y = self.lu.solve(np.conj(x), trans="H")
+        return y / np.linalg.norm(y)
+
+    def derivative_times(self, lam, x):
+        """``T'(lam) x = (2 lam Mt + C) x``."""
+        np.add(2 * lam * self.mass_values, self.pencil.C, out=self._derivative.data)
+        return self._derivative @ x
+
+    def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE):
+        r"""``(lambda, x, steps)`` near ``(lam, vector)``, ``x`` of unit 2-norm, or None.
+
+        Ruhe's iteration as :func:`.eigen.newton_eigenpair`: ``T(lambda_k) u = T'(lambda_k) x_k``,
+        ``lambda_{k+1} = lambda_k - 1 / v^H u``, ``x_{k+1} = u / v^H u`` with ``v^H x_k = 1``
+        (``v`` the start).  It stops when a step falls below ``tolerance |lambda|`` or, once the
+        steps fall quadratically (``|s_k| < |s_{k-1}| / 10``), when the next step predicted from
+        them, ``|s_k|^3 / |s_{k-1}|^2`` (``e_{k+1} = c e_k^2`` with ``c = |s_k| / |s_{k-1}|^2``),
+        is below that: the step it saves would change lambda by less than the tolerance.  None
+        when it does not converge in ``iterations`` steps (no residual check: the caller's).
+        """
+        # contiguous, as newton_eigenpair's start: the refined root must not depend on whether the
+        # start is a strided column of the tracked vectors (serially) or a copy (on a worker)
+        v = np.ascontiguousarray(vector, dtype=complex)
+        norm = v.conj() @ v
+        if not (np.isfinite(norm) and abs(norm) > 0):
+            return None
+        x = v / norm
+        lam = complex(lam)
+        previous = None
+        for step_count in range(1, iterations + 1):
+            try:
+                lu = self.factorize(lam)
+            except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
+                return lam, x / np.linalg.norm(x), step_count - 1
+            u = lu.solve(self.derivative_times(lam, x))
+            denominator = v.conj() @ u
+            if denominator == 0 or not np.isfinite(denominator):
+                return None
+            step = abs(1.0 / denominator)
+            lam -= 1.0 / denominator
+            x = u / denominator
+            scale = max(abs(lam), 1.0)
+            bound = tolerance * scale
+            quadratic = previous is not None and step < 0.1 * previous and step ** 3 <= bound * previous ** 2
+            # round-off of the factorization, as in newton_eigenpair: steps that no longer halve
+            stagnant = step_count >= 3 and step < STAGNATION * scale and step > 0.5 * previous
+            if step <= bound or quadratic or stagnant:
+                if not np.all(np.isfinite(x)):
+                    return None
+                return lam, x / np.linalg.norm(x), step_count
+            previous = step
+        return None
+
+
+class ContinuationStrategy:
+    """The followed roots at each K of a block: Newton from the K before, Arnoldi where unsafe.
+
+    ``pencil`` the problem's :class:`.sparse.SparsePencil`, ``arnoldi`` its
+    :class:`.arnoldi.ArnoldiStrategy` (the first K of a block and the fallback), ``others`` the
+    damped natural roots of the modes not followed (:func:`.arnoldi.damped_roots`; starts a root
+    must stay away from).
+    """
+
+    def __init__(self, pencil, arnoldi, vector_dtype=complex):
+        self.pencil, self.arnoldi, self.vector_dtype = pencil, arnoldi, vector_dtype
+        self.others = arnoldi._other_roots
+
+    def solve(self, K, lam_p, shapes_p, counts):
+        """``[(lam, X, error)]`` per K of the block (``lam_p`` (nK, n_b), ``shapes_p`` (nK, n, n_b));
+        ``counts["continued"]`` and ``["arpack"]`` say how each K was solved, ``failures`` why
+        each K after the first that went to Arnoldi did (a K more than MAX_K_STEP from the one
+        before goes there without trying)."""
+        parts, previous = [], None
+        self.failures = []
+        for j, k in enumerate(K):
+            found = None
+            if previous is not None and abs(k - previous["K"]) <= MAX_K_STEP * previous["K"]:
+                found = self.continued(float(k), lam_p[j], shapes_p[j], previous)
+                if found is None:
+                    self.failures.append((float(k), self.failure))
+            continued = found is not None
+            if found is None:
+                counts["arpack"] += 1
+                found = self.arnoldi.solve(k, lam_p[j], shapes_p[j])
+            else:
+                counts["continued"] += 1
+            drift = found[0] - lam_p[j]
+            # the truncation error's slope in K: only across a continued step, where each column is
+            # the same root on both sides (an Arnoldi search may hand a column to another root)
+            previous = {"K": float(k), "lam": found[0], "X": found[1], "lam_p": lam_p[j], "shapes_p": shapes_p[j],
+                        "drift": drift, "order": None, "cost": match_cost(found[0], found[1], lam_p[j], shapes_p[j]),
+                        "slope": None if not continued else
+                        (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"]),
+                        "turn": None if not continued else _turn(previous, found[1], float(k))}
+            parts.append(found)
+        return parts
+
+    def _fail(self, why):
+        self.failure = why
+        return None
+
+    def starts(self, K, lam_p, shapes_p, previous):
+        r"""Each branch's start at K from the K before, ``(lam (n_b,), X (n, n_b), order)`` or None.
+
+        ``order[b]``: branch b's column at the K before, matched by the predicted shapes.  The
+        start is the prediction plus the truncation's error ``d = lambda - hat lambda`` at the K
+        before, extrapolated linearly in K from the two before when there are two (measured on
+        the three-span bridge: the start's error falls from about 1e-4-3e-2 to 1e-5-7e-3 of
+        ``|lambda|``, and Newton needs a step less on the worst branches)."""
+        order = select_continuing(previous["lam_p"], previous["shapes_p"], lam_p, shapes_p)
+        mac_p = np.abs(np.einsum("ib,ib->b", previous["shapes_p"][:, order].conj(), shapes_p)) ** 2
+        if np.any(mac_p < PREDICTED_MAC):
+            return None
+        previous["order"] = order
+        drift = previous["drift"][order]
+        if previous["slope"] is not None:
+            drift = drift + previous["slope"][order] * (K - previous["K"])
+        X0 = np.asarray(previous["X"][:, order], dtype=complex)
+        if previous.get("turn") is not None:
+            X0 = X0 + previous["turn"][:, order] * (K - previous["K"])
+        return lam_p + drift, X0 / np.linalg.norm(X0, axis=0), order
+
+    def continued(self, K, lam_p, shapes_p, previous):
+        """``(lam, X, error)`` at K by Newton from the roots at the K before, or None (a check
+        failed: ``self.failure`` says which)."""
+        n_b = len(lam_p)
+        starts = self.starts(K, lam_p, shapes_p, previous)
+        if starts is None:
+            return self._fail("predicted order")
+        start, X0, _ = starts
+        # every other known root: the other branches' starts, their mirrors, the natural roots not followed
+        known = np.concatenate([start, -start.conj(), self.others])
+        own = np.zeros(known.size, dtype=bool)
+        mass_values = self.pencil.mass_values(K)
+        mats, norms = self.pencil.coefficients(K, mass_values)
+        newton = PencilNewton(self.pencil, mass_values)
+        lam, X = start.copy(), X0.copy()
+        # a branch the air does not move (a lateral or a stay mode) starts on its root already:
+        # its residual at this K says so, and Newton would only stir round-off
+        settled = (error_estimate(mats, start, X0) <= NEWTON_TOLERANCE * np.abs(start)) & \
+            (backward_error(mats, norms, start, X0) < RESIDUAL_TOLERANCE)
+        cost_before = previous["cost"][starts[2]]
+        # the checks of one branch right after its Newton: a failing K costs only the branches before
+        for b in np.flatnonzero(~settled):
+            pair = newton.solve(start[b], X0[:, b], tolerance=SWEEP_TOLERANCE)
+            if pair is None:
+                return self._fail(f"Newton did not converge (branch {b})")
+            lam[b], X[:, b] = pair[0], pair[1]
+            moved = abs(lam[b] - start[b])
+            own[[b, n_b + b]] = True  # its own start, and its mirror (itself when undamped)
+            nearest = np.abs(lam[b] - known[~own]).min(initial=np.inf)
+            own[[b, n_b + b]] = False
+            if not (moved < nearest and moved < MAX_MOVE * abs(start[b])):
+                return self._fail(f"root far from its start (branch {b}: moved {moved / abs(start[b]):.2g}, "
+                                  f"another start at {nearest / abs(start[b]):.2g})")
+            mac = abs(np.vdot(X0[:, b], X[:, b])) ** 2
+            if mac < CONTINUATION_MAC:
+                return self._fail(f"shape left its start (branch {b}: MAC {mac:.3g})")
+            mac_p = abs(np.vdot(shapes_p[:, b], X[:, b])) ** 2
+            if mac_p < PREDICTION_MAC:
+                return self._fail(f"not identified by its prediction (branch {b}: MAC {mac_p:.3g})")
+            cost = (1.0 - mac_p) + abs(lam_p[b] - lam[b]) / abs(lam_p[b])  # match_cost of this branch
+            distance = abs(lam[b] - lam_p[b])
+            if (distance > SAFE_COST * abs(lam_p[b]) and cost > COST_RISE * cost_before[b]) or \
+                    np.any(np.abs(self.others - lam_p[b]) < distance):
+                return self._fail(f"losing its prediction (branch {b})")
+        why = self.unsafe(lam, X, X0, lam_p, shapes_p)
+        if why:
+            return self._fail(why)
+        if not np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE):
+            return self._fail("backward error")
+        lam, X, error = checked_roots(mats, norms, lam, X, K)
+        return lam, X.astype(self.vector_dtype), error
+
+    @staticmethod
+    def unsafe(lam, X, X0, lam_p, shapes_p) -> str:
+        """Which check on the found roots as a whole fails ("" if none): each shape continues its
+        start, no two branches share a root, the prediction's matching picks them in branch order."""
+        n_b = len(lam)
+        mac_start = np.abs(np.einsum("ib,ib->b", X0.conj(), X)) ** 2
+        if np.any(mac_start < CONTINUATION_MAC):
+            return f"shape left its start (branch {int(np.argmin(mac_start))})"
+        close = np.abs(lam[:, None] - lam[None, :]) <= DISTINCT * np.abs(lam)[:, None]
+        close[np.arange(n_b), np.arange(n_b)] = False
+        if np.any(close):
+            b, c = np.argwhere(close)[0]
+            return f"two branches on one root (branches {b} and {c})"
+        if not np.array_equal(select_continuing(lam, X, lam_p, shapes_p), np.arange(n_b)):
+            return "not the prediction's matching"
+        return ""
