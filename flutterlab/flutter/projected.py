@@ -38,7 +38,9 @@ A Galerkin pair has ``x^H T(lambda) x = 0`` (to the round-off of the p x p solve
 error estimate of :func:`.sparse.error_estimate` (the first-order correction ``x^H r / x^H T' x``) reads about
 zero on it.  The estimate is taken instead on the vector after one more residual inverse
 iteration, ``x' = x - T(s)^{-1} r`` (the correction the residual still calls for), and never
-below how far the root moved in the last expansion.
+below how far the root moved in the last expansion -- unless that expansion had nothing to add:
+every Newton direction of the roots not yet converged already lay in the basis (to DEPENDENT),
+so the Ritz pairs are final and their last step is not their error.
 
 Nothing guarantees that the basis catches a root the modes do not resemble; but the roots
 wanted are, by definition (:func:`.matching.select_continuing`), those that continue the
@@ -99,11 +101,13 @@ class Projection:
     of the three reduced matrices.
     """
 
-    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False)):
+    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
-        self._size = p
-        self._buffers = [np.empty((n, 2 * p), dtype=complex) for _ in range(4)]
+        self._size, self._last = p, None
+        # room for what the expansions of one K add (``capacity`` columns in all, when the caller
+        # knows): a buffer that grows is copied, and the old and new ones are held at once
+        self._buffers = [np.empty((n, max(capacity or 2 * p, p)), dtype=complex) for _ in range(4)]
         for buffer, values in zip(self._buffers, (basis,) + tuple(products)):
             buffer[:, :p] = values
         self.reduced = [_adjoint_times(self.V, product) for product in self.products]
@@ -133,8 +137,9 @@ class Projection:
         self._size = p + q
 
     def expand(self, W) -> int:
-        """Orthonormalize W against V (classical Gram-Schmidt twice, then QR) and append what is
-        independent; returns the number of columns added."""
+        """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
+        dropped, once more on the others normalized, then QR) and append what is independent;
+        returns the number of columns added."""
         n = self.V.shape[0]
         W = np.array(W, dtype=complex)
         norms = np.linalg.norm(W, axis=0)
@@ -143,6 +148,20 @@ class Projection:
             return 0
         for _ in range(2):
             W -= self.V @ _adjoint_times(self.V, W)
+        # what is left of each direction, as a fraction of it: drop the dependent ones *before*
+        # the QR, and orthonormalize the others as unit vectors.  (A QR of the raw remainders, a
+        # few of 1e-10 among others of 1e-5, takes the round-off of the small ones as basis
+        # directions and removes their span from the good ones: the first Newton expansion then
+        # added nothing, measured on the multi-pylon bridge, and the roots converged one
+        # expansion later, or were left to Newton.)
+        left = np.linalg.norm(W, axis=0)
+        keep = left > DEPENDENT
+        if not keep.any():
+            return 0
+        W = W[:, keep] / left[keep]
+        # the remainders are orthogonal to V relative to the directions' norm, i.e. to eps / left
+        # of their own: once more
+        W -= self.V @ _adjoint_times(self.V, W)
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
@@ -167,14 +186,21 @@ class Projection:
         return lam[0], y[0]
 
     def derivatives(self, lam, y):
-        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides."""
+        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
+        (from the products :meth:`residuals` formed for the same pairs, when it did)."""
         mtv, cv, _ = self.products
-        return (mtv @ y) * (2 * lam) + cv @ y
+        if self._last is not None and self._last[0] is lam and self._last[1] is y:
+            my, cy = self._last[2:]
+        else:
+            my, cy = mtv @ y, cv @ y
+        return my * (2 * lam) + cy
 
     def residuals(self, lam, y):
         """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
         mtv, cv, kv = self.products
-        return self.V @ y, (mtv @ y) * lam**2 + (cv @ y) * lam + kv @ y
+        my, cy = mtv @ y, cv @ y
+        self._last = (lam, y, my, cy)
+        return self.V @ y, my * lam**2 + cy * lam + kv @ y
 
 
 class ShiftedSolves:
@@ -287,8 +313,13 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # direction, or the basis spans the whole space): the Ritz pairs are as good as a
             # basis in double precision makes them, and the caller polishes those whose
             # backward error is still above RESIDUAL_TOLERANCE by Newton's method on the full
-            # problem, which solves for the correction instead of subtracting it out
-            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
+            # problem, which solves for the correction instead of subtracting it out.
+            # A pending root's Newton direction lies in span(V) to DEPENDENT: its Ritz vector is
+            # as converged as the basis represents it, and its last step (often the 1e-5 by which
+            # it just converged) says nothing of its error; the error estimate on the corrected
+            # vector does (measured on the multi-pylon bridge: the roots Newton then polished moved
+            # by 1e-11..1e-10 relative, their last steps read 1e-7..1e-5, and each cost three LUs)
+            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved))
         previous = lam
     return None
 
@@ -350,8 +381,11 @@ class ProjectedStrategy:
         mats, norms = self.pencil.coefficients(K, mt_values)
         groups = branch_groups(lam_p)
         solves = ShiftedSolves(self.pencil, mt_values)
+        n_b = len(lam_p)
+        # the modes, the warm start and three expansions of every root: enough for most K
+        capacity = min(self.pencil.n, self.basis.shape[1] + 4 * n_b)
         projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
-                                self._hermitian)
+                                self._hermitian, capacity)
         if warm is not None:
             projection.expand(warm)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p
