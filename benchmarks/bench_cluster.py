@@ -3,7 +3,10 @@
 The smallest multi-pylon model of bench_direct.py (4 pylons at r = 16, 7,834 DOFs), solved by
 ``direct`` serially and with a LocalCluster of 2 single-threaded worker processes started before the clock
 (``flutterlab.cluster.local_cluster``, as ``client="local"`` starts them), in the same run; prints both times, their ratio, and checks
-that the two results are the same bitwise.
+that the two results are the same bitwise.  The times and the ratio land in the row of that size of
+benchmarks/results/direct_scaling.csv (columns serial_wall_s, wall_2_workers_s, speedup_2_workers; the
+others are bench_direct.py --scaling's), with the run's provenance in direct_scaling.json.  It needs
+both cores: run it on an otherwise idle machine.
 
 Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_cluster.py [n_pylons]
 """
@@ -42,6 +45,21 @@ def main(n_pylons: int = 4, workers: int = 2):
     same = (serial.branches.equals(distributed.branches) and serial.critical.U == distributed.critical.U
             and np.array_equal(serial.critical.vector, distributed.critical.vector))
     print(f"U_f = {serial.critical.U:.6f} m/s; the same result bitwise: {same}")
+    if not same:
+        raise SystemExit("2 workers did not give the serial result bitwise: nothing recorded")
+    import datetime
+
+    from bench_direct import RESULTS, SCALING_COLUMNS, commit, machine, merge_rows, record_provenance
+
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    n = assemble(model).n
+    merge_rows(RESULTS / "direct_scaling.csv",
+               [{"kind": "multi-pylon", "size": n_pylons, "DOFs": n, "serial_wall_s": t_serial,
+                 "wall_2_workers_s": t_cluster, "speedup_2_workers": t_serial / t_cluster}], SCALING_COLUMNS)
+    record_provenance(RESULTS / "direct_scaling.json", f"bench_cluster multi-pylon {n_pylons} ({n} DOFs)",
+                      {"commit": commit(), "date": stamp, "workers": workers,
+                       "command": f"OPENBLAS_NUM_THREADS={machine()['OPENBLAS_NUM_THREADS']} .venv/bin/python "
+                                  f"benchmarks/bench_cluster.py {n_pylons}"})
 
 
 if __name__ == "__main__":

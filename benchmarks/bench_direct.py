@@ -107,49 +107,69 @@ def damping_of(kind):
     return DAMPING if kind == "deck" else 0.003
 
 
-def floor(problem, K):
-    """One sparse LU of T(s) and one solve at the problem's size: the least a K can cost."""
-    from flutterlab.flutter.sparse import factorize
-
-    values = problem.pencil.mass_values(float(K))
-    start = time.perf_counter()
-    lu = factorize(problem.pencil.T(1.5j, values))
-    lu.solve(np.ones(problem.n, dtype=complex))
-    return time.perf_counter() - start
-
-
 def one(kind: str, size: int, solver: str, grid=None) -> dict:
-    """One run in this process: the figures as a dict (printed as JSON by --one)."""
+    """One run in this process: the figures as a dict (printed as JSON by --one).
+
+    The sweep's parts are timed by benchmarks/bench_direct_parts.py's timers, in CPU seconds
+    (``time.process_time``: on a shared machine the wall clock measures the others too), and
+    counted only inside ``DirectProblem.solve`` (the sweep's blocks, re-solves included); the
+    tracking is every call of ``tracking.track`` in the run.  ``floor`` is one sparse LU of T(1.5 i)
+    and one solve (CPU, the least of five), in the same process after the run.
+    """
     import flutterlab.flutter  # noqa: F401
+    from bench_direct_parts import PARTS, floor, instrument
+
     from flutterlab.fem import assemble
     from flutterlab.flutter import direct
 
     module = sys.modules["flutterlab.flutter.direct"]
+    analysis = sys.modules["flutterlab.flutter.analysis"]
+    timers = instrument()
     model = build(kind, size)
-    solved = {"K": 0, "time": 0.0, "floor": 0.0}
-    original = module.DirectProblem.solve
+    solved = {"K": 0, "wall": 0.0, "cpu": 0.0, "LUs": 0, "tracking": 0.0, "parts": dict.fromkeys(PARTS, 0.0)}
+    original, track = module.DirectProblem.solve, analysis.track
 
     def timed(self, K):
-        start = time.perf_counter()
+        before, lus = dict(timers.seconds), timers.factorizations
+        start, cpu = time.perf_counter(), time.process_time()
         out = original(self, K)
-        solved["time"] += time.perf_counter() - start
+        solved["wall"] += time.perf_counter() - start
+        solved["cpu"] += time.process_time() - cpu
         solved["K"] += len(K)
-        solved["floor"] = floor(self, K[0])
+        solved["LUs"] += timers.factorizations - lus
+        for part in PARTS:
+            solved["parts"][part] += timers.seconds[part] - before[part]
+        solved["problem"] = self
         return out
 
-    module.DirectProblem.solve = timed
-    start = time.perf_counter()
-    result = direct(model, damping=damping_of(kind), solver=solver, K=grid)
-    total = time.perf_counter() - start
+    def timed_track(*args, **kwargs):
+        cpu = time.process_time()
+        try:
+            return track(*args, **kwargs)
+        finally:
+            solved["tracking"] += time.process_time() - cpu
+
+    module.DirectProblem.solve, analysis.track = timed, timed_track
+    start, cpu = time.perf_counter(), time.process_time()
+    result = direct(model, damping=damping_of(kind), solver=solver, K=grid, progress=False)
+    total, total_cpu = time.perf_counter() - start, time.process_time() - cpu
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     c = result.critical
     onsets = result.onsets
+    n_K = solved["K"]
+    parts = {part: value / n_K for part, value in solved["parts"].items()}
+    parts["other"] = solved["cpu"] / n_K - sum(v for p, v in parts.items() if p != "other")
     return {
-        "kind": kind, "size": size, "solver": solver, "n": assemble(model).n, "n_K": solved["K"],
-        "per_K": solved["time"] / solved["K"], "floor": solved["floor"], "total": total,
-        "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "kind": kind, "size": size, "solver": solver, "n": assemble(model).n, "n_K": n_K,
+        "per_K": solved["cpu"] / n_K, "wall_per_K": solved["wall"] / n_K, "LUs_per_K": solved["LUs"] / n_K,
+        "parts": parts, "tracking_per_K": solved["tracking"] / n_K,
+        "floor": floor(solved["problem"], timers.factorize, 0.5), "total": total, "total_cpu": total_cpu,
+        "peak_MB": peak,
         "U": None if c is None else c.U, "omega": None if c is None else c.omega,
         "K_f": None if c is None else c.K,
         "unstable": sorted(set(onsets.loc[onsets["kind"] == "onset", "mode"])),
+        "onsets": [{name: (value.item() if hasattr(value, "item") else value) for name, value in row.items()}
+                   for row in onsets.to_dict("records")],
         "message": result.message,
         "paths": result.problem.counts,
     }
@@ -247,8 +267,135 @@ def main(quick: bool):
     print_exponents(sorted(rows, key=lambda r: r["n"]))
 
 
+#: The scaling run (issue 22): the multi-pylon family at r = 16, by pylons (7,834 to 39,946 DOFs).
+SCALING_PYLONS = (4, 8, 12, 20)
+RESULTS = ROOT / "benchmarks" / "results"
+#: One row per size: what bench_direct.py --scaling measures, and bench_cluster.py's columns, empty
+#: until it runs (serial against 2 worker processes needs both cores: never under another's timing).
+SCALING_COLUMNS = ["kind", "size", "DOFs", "solver", "n_K", "projected_K", "arpack_K", "LUs_per_K",
+                   "cpu_per_K_s", "wall_per_K_s", "floor_s", "ratio_to_floor",
+                   "assembly_s", "factorization_s", "lu_solves_s", "small_eig_s", "matching_s", "arpack_s",
+                   "dense_other_s", "projected_solves_s", "tracking_s",
+                   "total_wall_s", "total_cpu_s", "peak_rss_MB", "U_f", "omega_f", "K_f",
+                   "serial_wall_s", "wall_2_workers_s", "speedup_2_workers", "commit", "date"]
+#: bench_direct_parts.py's parts -> the CSV's per-K columns (CPU s per K of the sweep).
+PART_COLUMNS = {"assembly": "assembly_s", "factorizations": "factorization_s", "LU solves": "lu_solves_s",
+                "small dense eig": "small_eig_s", "matching": "matching_s", "ARPACK": "arpack_s",
+                "other": "dense_other_s"}
+
+
+def commit() -> str:
+    """The worktree's commit, with "+dirty" when flutterlab/ or benchmarks/ differ from it (or
+    $BENCH_COMMIT: a run from an exported copy of a commit, which has no git)."""
+    import os
+
+    if os.environ.get("BENCH_COMMIT"):
+        return os.environ["BENCH_COMMIT"]
+    head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    dirty = subprocess.run(["git", "status", "--porcelain", "flutterlab", "benchmarks/*.py"], cwd=ROOT,
+                           capture_output=True, text=True)
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def machine() -> dict:
+    """CPU model, cores, memory and the BLAS settings of this machine and run."""
+    import os
+    import platform
+
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor())
+    memory = next((int(line.split()[1]) / 2**20 for line in Path("/proc/meminfo").read_text().splitlines()
+                   if line.startswith("MemTotal")), None)
+    import numpy
+    import scipy
+
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory_GB": None if memory is None else round(memory, 1),
+            "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "unset (detected)"),
+            "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", "unset"),
+            "python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
+            "system": platform.platform()}
+
+
+def csv_row(r: dict, stamp: str, version: str) -> dict:
+    """The scaling CSV's row of one ``one`` result."""
+    row = {"kind": r["kind"], "size": r["size"], "DOFs": r["n"], "solver": r["solver"], "n_K": r["n_K"],
+           "projected_K": r["paths"]["projected"], "arpack_K": r["paths"]["arpack"],
+           "LUs_per_K": r["LUs_per_K"], "cpu_per_K_s": r["per_K"], "wall_per_K_s": r["wall_per_K"],
+           "floor_s": r["floor"], "ratio_to_floor": r["per_K"] / r["floor"],
+           "projected_solves_s": sum(r["parts"][p] for p in ("LU solves", "small dense eig", "matching", "other")),
+           "tracking_s": r["tracking_per_K"], "total_wall_s": r["total"], "total_cpu_s": r["total_cpu"],
+           "peak_rss_MB": r["peak_MB"], "U_f": r["U"], "omega_f": r["omega"], "K_f": r["K_f"],
+           "commit": version, "date": stamp}
+    row.update({column: r["parts"][part] for part, column in PART_COLUMNS.items()})
+    return row
+
+
+def merge_rows(path: Path, rows: list, columns: list, key=("kind", "DOFs")) -> "pd.DataFrame":
+    """Write ``rows`` into the CSV at ``path``, replacing the rows with the same key and keeping the
+    columns they do not set (another benchmark's); sorted by DOFs."""
+    import pandas as pd
+
+    old = pd.read_csv(path, keep_default_na=False).to_dict("records") if path.exists() else []
+    merged = {tuple(str(r[k]) for k in key): r for r in old}
+    for row in rows:
+        index = tuple(str(row[k]) for k in key)
+        merged[index] = {**merged.get(index, {}), **row}
+    table = pd.DataFrame(list(merged.values())).replace("", np.nan)
+    for column in columns:
+        if column not in table:
+            table[column] = np.nan
+    table = table[columns + [c for c in table.columns if c not in columns]].sort_values(list(key))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    table.to_csv(path, index=False, float_format="%.6g")
+    return table
+
+
+def record_provenance(path: Path, name: str, entry: dict):
+    """Add one run's provenance (commit, date, command) under ``name`` to the JSON at ``path``, with the
+    machine's description."""
+    record = json.loads(path.read_text()) if path.exists() else {"runs": {}}
+    record["machine"] = machine()
+    record["runs"][name] = entry
+    path.write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
+
+
+def scaling(pylons):
+    """The scaling run: each size of the multi-pylon family in its own process, one after the other;
+    each result lands in benchmarks/results/direct_scaling.csv (its onsets in
+    direct_scaling_onsets.csv) as soon as it is measured, with its provenance in direct_scaling.json."""
+    import datetime
+
+    import pandas as pd
+
+    version = commit()
+    for n_pylons in pylons:
+        stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        r = run_child("multi-pylon", n_pylons, "sparse")
+        row = csv_row(r, stamp, version)
+        table = merge_rows(RESULTS / "direct_scaling.csv", [row], SCALING_COLUMNS)
+        onsets = pd.DataFrame(r["onsets"]).assign(kind_model=r["kind"], DOFs=r["n"])
+        path = RESULTS / "direct_scaling_onsets.csv"
+        if path.exists():
+            old = pd.read_csv(path)
+            onsets = pd.concat([old[old["DOFs"] != r["n"]], onsets], ignore_index=True)
+        onsets.sort_values(["DOFs", "U"]).to_csv(path, index=False, float_format="%.15g")
+        record_provenance(RESULTS / "direct_scaling.json", f"multi-pylon {n_pylons} ({r['n']} DOFs)",
+                          {"commit": version, "date": stamp,
+                           "command": "OPENBLAS_NUM_THREADS=" + machine()["OPENBLAS_NUM_THREADS"]
+                           + " .venv/bin/python benchmarks/bench_direct.py --scaling " + str(n_pylons)})
+        print(f"multi-pylon {n_pylons:>2} pylons, {r['n']:>6} DOFs: {r['n_K']} K, {r['per_K']:.3f} CPU s/K "
+              f"({r['LUs_per_K']:.1f} LUs), floor {r['floor']:.4f} s ({r['per_K'] / r['floor']:.0f}x), "
+              f"total {r['total']:.0f} s, peak {r['peak_MB']:.0f} MB, U_f {r['U']}", flush=True)
+    family = table[table["kind"] == "multi-pylon"]
+    if len(family) >= 2:
+        slope = np.polyfit(np.log(family["DOFs"]), np.log(family["cpu_per_K_s"]), 1)[0]
+        print(f"cost per K ~ DOFs^{slope:.2f} over {family['DOFs'].min()}-{family['DOFs'].max()} DOFs")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) > 1 and sys.argv[1] == "--one":
+    if len(sys.argv) > 1 and sys.argv[1] == "--scaling":
+        scaling([int(a) for a in sys.argv[2:]] or SCALING_PYLONS)
+    elif len(sys.argv) > 1 and sys.argv[1] == "--one":
         kind, size, solver, *grid = sys.argv[2:]
         print(json.dumps(one(kind, int(size), solver, [float(k) for k in grid] or None)))
     else:

@@ -57,23 +57,13 @@ class _Timers:
         return timed
 
 
-def parts(kind: str, size: int) -> dict:
-    """The parts of one block of K of the model's default sweep (CPU s per K) and its floor."""
-    from bench_direct import build, damping_of
-
-    import flutterlab.flutter  # noqa: F401
-    from flutterlab.fem import assemble
-
+def instrument() -> _Timers:
+    """Timers around the direct solver's parts, installed in its modules for the rest of the process
+    (the sparse LUs counted, every one, wherever they are factored: the sweep, Newton's polishing,
+    the refinement of the crossings; a caller that wants the sweep's alone takes differences)."""
     modules = {name: importlib.import_module(f"flutterlab.flutter.{name}")
-               for name in ("direct", "sparse", "projected", "arnoldi", "eigen", "predictor", "tracking", "inputs")}
-    sparse, direct = modules["sparse"], modules["direct"]
-    model = build(kind, size)
-    problem, _ = direct.direct_problem(model, damping=damping_of(kind))
-    checked = modules["inputs"].direct_inputs(model, problem.rho, "consistent", damping_of(kind), "auto", 30)
-    grid, _ = modules["inputs"].frequency_grid(None, checked.terms, checked.asm.B_ref)
-    middle = len(grid) // 2 - direct.BLOCK_K // 2
-    block = grid[middle:middle + direct.BLOCK_K]
-
+               for name in ("sparse", "projected", "arnoldi", "eigen", "predictor")}
+    sparse = modules["sparse"]
     timers = _Timers()
     factorize = sparse.factorize
 
@@ -99,6 +89,40 @@ def parts(kind: str, size: int) -> dict:
     for name in ("projected", "arnoldi"):
         modules[name].select_continuing = timers.wrap("matching", modules[name].select_continuing)
     modules["arnoldi"].spla.eigs = timers.wrap("ARPACK", modules["arnoldi"].spla.eigs)
+    timers.factorize = factorize  # the uninstrumented one, for the floor
+    return timers
+
+
+def floor(problem, factorize, K: float, repeats: int = 5) -> float:
+    """The benchmark's floor (CPU s): one sparse LU of ``T(1.5 i)`` at K and one solve, the least of
+    ``repeats`` (``factorize``: :func:`flutterlab.flutter.sparse.factorize`, not the timed one)."""
+    values = problem.pencil.mass_values(float(K))
+    floors = []
+    for _ in range(repeats):
+        start = time.process_time()
+        factorize(problem.pencil.T(1.5j, values)).solve(np.ones(problem.n, dtype=complex))
+        floors.append(time.process_time() - start)
+    return min(floors)
+
+
+def parts(kind: str, size: int) -> dict:
+    """The parts of one block of K of the model's default sweep (CPU s per K) and its floor."""
+    from bench_direct import build, damping_of
+
+    import flutterlab.flutter  # noqa: F401
+    from flutterlab.fem import assemble
+
+    modules = {name: importlib.import_module(f"flutterlab.flutter.{name}")
+               for name in ("direct", "tracking", "inputs")}
+    direct = modules["direct"]
+    model = build(kind, size)
+    problem, _ = direct.direct_problem(model, damping=damping_of(kind))
+    checked = modules["inputs"].direct_inputs(model, problem.rho, "consistent", damping_of(kind), "auto", 30)
+    grid, _ = modules["inputs"].frequency_grid(None, checked.terms, checked.asm.B_ref)
+    middle = len(grid) // 2 - direct.BLOCK_K // 2
+    block = grid[middle:middle + direct.BLOCK_K]
+    timers = instrument()
+    factorize = timers.factorize
 
     start = time.process_time()
     eigen = problem.solve(block)
@@ -107,16 +131,11 @@ def parts(kind: str, size: int) -> dict:
     modules["tracking"].track(eigen)
     tracking = time.process_time() - start
 
-    values = problem.pencil.mass_values(float(block[0]))
-    floors = []
-    for _ in range(5):
-        start = time.process_time()
-        factorize(problem.pencil.T(1.5j, values)).solve(np.ones(problem.n, dtype=complex))
-        floors.append(time.process_time() - start)
+    lowest = floor(problem, factorize, block[0])
     n_K = len(block)
     seconds = {part: value / n_K for part, value in timers.seconds.items()}
     seconds["other"] = total / n_K - sum(v for p, v in seconds.items() if p != "other")
-    return {"kind": kind, "size": size, "n": assemble(model).n, "per_K": total / n_K, "floor": min(floors),
+    return {"kind": kind, "size": size, "n": assemble(model).n, "per_K": total / n_K, "floor": lowest,
             "LUs_per_K": timers.factorizations / n_K, "parts": seconds, "tracking": tracking / n_K,
             "path": "projected" if problem.counts["projected"] else "Arnoldi"}
 

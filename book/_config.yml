@@ -33,6 +33,9 @@ sphinx:
   # so the equations render when the HTML is opened without network.
   extra_extensions:
     - sphinx-mathjax-offline
+  # the performance page's figure and tables, drawn from benchmarks/results/direct_scaling.csv at build time
+  local_extensions:
+    scaling_page: _ext
   config:
     mathjax_path: mathjax/tex-chtml.js
     # Markdown that a notebook displays (the remarks on the shipped data) is MyST, with its $math$.

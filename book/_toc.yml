@@ -26,3 +26,4 @@ parts:
   - caption: Using it
     chapters:
       - file: running
+      - file: performance
