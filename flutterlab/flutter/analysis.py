@@ -64,11 +64,13 @@ def solve_grid(problem, K, refine_grid: bool, pool=None):
     eigen = sweep(problem, K, pool=pool)
     tracked = _clean(track(eigen))
     if refine_grid:
-        solved = [eigen]
+        # every K solved so far, as one stack (the parts and their concatenation are not held
+        # both: the eigenvectors are most of a large model's memory)
+        solved, eigen = [eigen], None
 
         def solve_at(K_new):
-            solved.append(sweep(problem, K_new, pool=pool))
-            return _clean(track(type(eigen).concatenate(solved)))
+            solved[0] = type(solved[0]).concatenate([solved[0], sweep(problem, K_new, pool=pool)])
+            return _clean(track(solved[0]))
 
         tracked = grids.refine_where_uncertain(tracked, solve_at)
         tracked = refine_locally(problem, tracked)
