@@ -259,7 +259,8 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
     candidates to predictions (:func:`.matching.select_continuing`).  A root has converged when
     its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
-    PROJECTED_STEP in the last expansion, or stagnated there.  Returns :class:`ProjectedRoots`.
+    PROJECTED_STEP in the last expansion, or stagnated there, or (after the first expansion) its
+    error estimate on the corrected vector is below PROJECTED_STEP.  Returns :class:`ProjectedRoots`.
     """
     previous = None
     n_b = len(lam_predicted)
@@ -288,6 +289,16 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
+        if iteration > 0:
+            # a root that has just converged moved by its whole error in the last expansion (1e-5
+            # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
+            # expansion costs an LU per root (a third of a K's LUs on the multi-pylon bridges):
+            # ask the estimate the caller takes anyway, on the vector after one more residual
+            # inverse iteration with its group's kept LU (no new factorization)
+            unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
+            settled = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            pending &= ~settled
+            moved[settled] = 0.0
         if not pending.any():
             return ProjectedRoots(lam, X, R, shifts, iteration, moved)
         if iteration == PROJECTED_ITERATIONS:
@@ -322,6 +333,22 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved))
         previous = lam
     return None
+
+
+def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
+    """Which of the ``unsure`` roots have converged by :func:`.sparse.error_estimate` on the corrected
+    vector ``x - T(s_g)^{-1} r`` (below PROJECTED_STEP relative), with the groups' kept LUs."""
+    settled = np.zeros(lam.size, dtype=bool)
+    for g, members in enumerate(groups):
+        chosen = members[unsure[members]]
+        if chosen.size == 0:
+            continue
+        solved = solves(shifts[g], R[:, chosen], keep=True)
+        if solved is None:
+            continue
+        estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
+        settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
+    return settled
 
 
 def _clusters(lam, indices):
