@@ -104,11 +104,16 @@ def track(eigen: Eigen) -> Tracked:
         perm[j, rows] = cols
         tracked_mac[j] = mac[rows, cols]
     lam_t = np.take_along_axis(lam, perm, axis=1)
-    # the columns permuted in place, one K at a time, in the sorted copy: a second copy of the
-    # stack (n_K x n_dof x n_b, 5.7 MB per K at 24,000 DOFs) is what sets the direct sweep's peak memory
-    vec_t = vec
-    for j in range(n_K):
-        vec_t[j] = vec_t[j][:, perm[j]]
+    if vec.flags.c_contiguous:
+        # the columns permuted in place, one K at a time, in the sorted copy: a second copy of the
+        # stack (n_K x n_dof x n_b, 5.7 MB per K at 24,000 DOFs) is what sets the direct sweep's
+        # peak memory.  Only in a C-ordered stack (the sparse solver's): take_along_axis returns one,
+        # and the products with the vectors downstream round by their layout
+        vec_t = vec
+        for j in range(n_K):
+            vec_t[j] = vec_t[j][:, perm[j]]
+    else:
+        vec_t = np.take_along_axis(vec, perm[:, None, :], axis=2)
     error_t = np.take_along_axis(eigen.error[order], perm, axis=1)
     return Tracked(K, lam_t, vec_t, tracked_mac, error_t)
 
