@@ -38,7 +38,9 @@ A Galerkin pair has ``x^H T(lambda) x = 0`` (to the round-off of the p x p solve
 error estimate of :func:`.sparse.error_estimate` (the first-order correction ``x^H r / x^H T' x``) reads about
 zero on it.  The estimate is taken instead on the vector after one more residual inverse
 iteration, ``x' = x - T(s)^{-1} r`` (the correction the residual still calls for), and never
-below how far the root moved in the last expansion.
+below how far the root moved in the last expansion -- unless that expansion had nothing to add:
+every Newton direction of the roots not yet converged already lay in the basis (to DEPENDENT),
+so the Ritz pairs are final and their last step is not their error.
 
 Nothing guarantees that the basis catches a root the modes do not resemble; but the roots
 wanted are, by definition (:func:`.matching.select_continuing`), those that continue the
@@ -99,11 +101,13 @@ class Projection:
     of the three reduced matrices.
     """
 
-    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False)):
+    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
-        self._size = p
-        self._buffers = [np.empty((n, 2 * p), dtype=complex) for _ in range(4)]
+        self._size, self._last = p, None
+        # room for what the expansions of one K add (``capacity`` columns in all, when the caller
+        # knows): a buffer that grows is copied, and the old and new ones are held at once
+        self._buffers = [np.empty((n, max(capacity or 2 * p, p)), dtype=complex) for _ in range(4)]
         for buffer, values in zip(self._buffers, (basis,) + tuple(products)):
             buffer[:, :p] = values
         self.reduced = [_adjoint_times(self.V, product) for product in self.products]
@@ -133,8 +137,9 @@ class Projection:
         self._size = p + q
 
     def expand(self, W) -> int:
-        """Orthonormalize W against V (classical Gram-Schmidt twice, then QR) and append what is
-        independent; returns the number of columns added."""
+        """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
+        dropped, once more on the others normalized, then QR) and append what is independent;
+        returns the number of columns added."""
         n = self.V.shape[0]
         W = np.array(W, dtype=complex)
         norms = np.linalg.norm(W, axis=0)
@@ -143,6 +148,20 @@ class Projection:
             return 0
         for _ in range(2):
             W -= self.V @ _adjoint_times(self.V, W)
+        # what is left of each direction, as a fraction of it: drop the dependent ones *before*
+        # the QR, and orthonormalize the others as unit vectors.  (A QR of the raw remainders, a
+        # few of 1e-10 among others of 1e-5, takes the round-off of the small ones as basis
+        # directions and removes their span from the good ones: the first Newton expansion then
+        # added nothing, measured on the multi-pylon bridge, and the roots converged one
+        # expansion later, or were left to Newton.)
+        left = np.linalg.norm(W, axis=0)
+        keep = left > DEPENDENT
+        if not keep.any():
+            return 0
+        W = W[:, keep] / left[keep]
+        # the remainders are orthogonal to V relative to the directions' norm, i.e. to eps / left
+        # of their own: once more
+        W -= self.V @ _adjoint_times(self.V, W)
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
@@ -167,14 +186,21 @@ class Projection:
         return lam[0], y[0]
 
     def derivatives(self, lam, y):
-        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides."""
+        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
+        (from the products :meth:`residuals` formed for the same pairs, when it did)."""
         mtv, cv, _ = self.products
-        return (mtv @ y) * (2 * lam) + cv @ y
+        if self._last is not None and self._last[0] is lam and self._last[1] is y:
+            my, cy = self._last[2:]
+        else:
+            my, cy = mtv @ y, cv @ y
+        return my * (2 * lam) + cy
 
     def residuals(self, lam, y):
         """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
         mtv, cv, kv = self.products
-        return self.V @ y, (mtv @ y) * lam**2 + (cv @ y) * lam + kv @ y
+        my, cy = mtv @ y, cv @ y
+        self._last = (lam, y, my, cy)
+        return self.V @ y, my * lam**2 + cy * lam + kv @ y
 
 
 class ShiftedSolves:
@@ -233,7 +259,8 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     predicted shapes in the starting basis, ``select(lam, Y, lam_p, Y_p)`` the matching of
     candidates to predictions (:func:`.matching.select_continuing`).  A root has converged when
     its backward error is below RESIDUAL_TOLERANCE and its eigenvalue moved by less than
-    PROJECTED_STEP in the last expansion, or stagnated there.  Returns :class:`ProjectedRoots`.
+    PROJECTED_STEP in the last expansion, or stagnated there, or (after the first expansion) its
+    error estimate on the corrected vector is below PROJECTED_STEP.  Returns :class:`ProjectedRoots`.
     """
     previous = None
     n_b = len(lam_predicted)
@@ -262,6 +289,16 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
+        if iteration > 0:
+            # a root that has just converged moved by its whole error in the last expansion (1e-5
+            # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
+            # expansion costs an LU per root (a third of a K's LUs on the multi-pylon bridges):
+            # ask the estimate the caller takes anyway, on the vector after one more residual
+            # inverse iteration with its group's kept LU (no new factorization)
+            unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
+            settled = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            pending &= ~settled
+            moved[settled] = 0.0
         if not pending.any():
             return ProjectedRoots(lam, X, R, shifts, iteration, moved)
         if iteration == PROJECTED_ITERATIONS:
@@ -287,10 +324,31 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # direction, or the basis spans the whole space): the Ritz pairs are as good as a
             # basis in double precision makes them, and the caller polishes those whose
             # backward error is still above RESIDUAL_TOLERANCE by Newton's method on the full
-            # problem, which solves for the correction instead of subtracting it out
-            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
+            # problem, which solves for the correction instead of subtracting it out.
+            # A pending root's Newton direction lies in span(V) to DEPENDENT: its Ritz vector is
+            # as converged as the basis represents it, and its last step (often the 1e-5 by which
+            # it just converged) says nothing of its error; the error estimate on the corrected
+            # vector does (measured on the multi-pylon bridge: the roots Newton then polished moved
+            # by 1e-11..1e-10 relative, their last steps read 1e-7..1e-5, and each cost three LUs)
+            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved))
         previous = lam
     return None
+
+
+def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
+    """Which of the ``unsure`` roots have converged by :func:`.sparse.error_estimate` on the corrected
+    vector ``x - T(s_g)^{-1} r`` (below PROJECTED_STEP relative), with the groups' kept LUs."""
+    settled = np.zeros(lam.size, dtype=bool)
+    for g, members in enumerate(groups):
+        chosen = members[unsure[members]]
+        if chosen.size == 0:
+            continue
+        solved = solves(shifts[g], R[:, chosen], keep=True)
+        if solved is None:
+            continue
+        estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
+        settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
+    return settled
 
 
 def _clusters(lam, indices):
@@ -350,8 +408,11 @@ class ProjectedStrategy:
         mats, norms = self.pencil.coefficients(K, mt_values)
         groups = branch_groups(lam_p)
         solves = ShiftedSolves(self.pencil, mt_values)
+        n_b = len(lam_p)
+        # the modes, the warm start and three expansions of every root: enough for most K
+        capacity = min(self.pencil.n, self.basis.shape[1] + 4 * n_b)
         projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
-                                self._hermitian)
+                                self._hermitian, capacity)
         if warm is not None:
             projection.expand(warm)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p
