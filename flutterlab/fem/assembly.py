@@ -393,7 +393,9 @@ class Assembly:
                       for b in beams])
         A_s = np.asarray(basis_function(L, deck.B))  # (ne, 18, 10, 10)
         T = np.stack([self._deck_T[b.id] for b in beams])  # (ne, 10, 12)
-        A_e = np.einsum("eai,ekab,ebj->ekij", T, A_s, T)  # (ne, 18, 12, 12)
+        # T^T A_s T per element and basis (ne, 18, 12, 12), as stacked products: the one einsum over
+        # five indices took 1.5 s on a 1,000-element deck (0.1 s so)
+        A_e = np.swapaxes(T, 1, 2)[:, None] @ A_s @ T[:, None]
         dofs = np.stack([self._element_dofs(b.nodes) for b in beams])
         rows = np.repeat(dofs, 12, axis=1).ravel()
         cols = np.tile(dofs, (1, 12)).ravel()

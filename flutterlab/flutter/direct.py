@@ -65,9 +65,10 @@ EXTRA_MODES = 10
 #: same wherever it is solved -- what a block computes depends on the block (batched BLAS products
 #: round differently for another number of K; the sparse solver warm-starts each K of a block
 #: from the roots of the one before, :mod:`.projected`, the first from the natural modes alone).
-#: A cold start costs about a third more LUs: 8 K per block keep about 90 % of the warm start's
-#: saving and leave 11 tasks to balance for 89 K.
-BLOCK_K = 8
+#: A cold start costs more LUs: 4 K per block cost the 7,834-DOF multi-pylon sweep 10 % more LUs
+#: than 8 (509 against 464 for 44 K, about 2 % of its serial time), and let two workers balance 11
+#: blocks instead of 6: 1.55-1.59 times the serial speed against 1.32-1.51 (benchmarks/bench_cluster.py).
+BLOCK_K = 4
 #: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.08 s
 #: at 244 DOFs), each further one Newton steps (about 0.03 s): longer blocks, fewer searches.
 CONTINUATION_BLOCK_K = 16
@@ -176,9 +177,9 @@ class DirectProblem:
         at most.
 
         Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
-        the sweep waits for the last: the 41 K of the default grid as 8, 8, 8, 8, 8 and 1 K took three
-        rounds of 8 K on two workers, as 7, 7, 7, 7, 7 and 6 K they take three rounds of 7.  The cut
-        depends on the number of K only, never on the workers, so the roots stay the serial ones.
+        the sweep waits for the last: with blocks of 8, the 41 K of the default grid as 8, 8, 8, 8, 8
+        and 1 K took three rounds of 8 K on two workers, as 7, 7, 7, 7, 7 and 6 K three rounds of 7.
+        The cut depends on the number of K only, never on the workers, so the roots stay the serial ones.
         """
         K = np.asarray(K, dtype=float)
         size = CONTINUATION_BLOCK_K if self.continuing else min(self.chunk, BLOCK_K)
