@@ -55,7 +55,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .eigen import NEWTON_TOLERANCE, STAGNATION
+from .eigen import NEWTON_TOLERANCE, STAGNATION, newton_start
 from .matching import select_continuing
 from .roots import checked_roots
 from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
@@ -191,13 +191,10 @@ class PencilNewton:
         is below that: the step it saves would change lambda by less than the tolerance.  None
         when it does not converge in ``iterations`` steps (no residual check: the caller's).
         """
-        # contiguous, as newton_eigenpair's start: the refined root must not depend on whether the
-        # start is a strided column of the tracked vectors (serially) or a copy (on a worker)
-        v = np.ascontiguousarray(vector, dtype=complex)
-        norm = v.conj() @ v
-        if not (np.isfinite(norm) and abs(norm) > 0):
+        start = newton_start(vector)
+        if start is None:
             return None
-        x = v / norm
+        v, x = start
         lam = complex(lam)
         previous = None
         for step_count in range(1, iterations + 1):

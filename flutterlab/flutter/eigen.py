@@ -250,6 +250,19 @@ NEWTON_ITERATIONS = 30
 STAGNATION = 1e-8
 
 
+def newton_start(vector):
+    """``(v, x)``: the start ``v`` of Ruhe's iteration and ``x = v / v^H v`` (so ``v^H x = 1``), or None
+    for a zero or non-finite vector.  ``v`` is a contiguous copy: a column of the tracked vectors is a
+    strided view, and BLAS sums a strided dot product in another order than a contiguous one, so the
+    refined root would depend on where its start came from (serially a view, on a cluster's worker a
+    copy) by a few units of round-off."""
+    v = np.ascontiguousarray(vector, dtype=complex)
+    norm = v.conj() @ v
+    if not (np.isfinite(norm) and abs(norm) > 0):
+        return None
+    return v, v / norm
+
+
 def newton_eigenpair(mass, damping, stiffness, lam, vector):
     r"""One eigenpair of ``T(lambda) = lambda^2 mass + lambda damping + stiffness`` near a guess.
 
@@ -268,14 +281,10 @@ def newton_eigenpair(mass, damping, stiffness, lam, vector):
     ``(lambda, x)`` with ``x`` of unit 2-norm, or None when it does not converge to a
     residual below :data:`.sparse.RESIDUAL_TOLERANCE`.
     """
-    # a contiguous copy: a column of the tracked vectors is a strided view, and BLAS sums a strided
-    # dot product in another order than a contiguous one, so the refined root would depend on where
-    # its start came from (serially a view, on a cluster's worker a copy) by a few units of round-off
-    v = np.ascontiguousarray(vector, dtype=complex)
-    norm = v.conj() @ v
-    if not (np.isfinite(norm) and abs(norm) > 0):
+    start = newton_start(vector)
+    if start is None:
         return None
-    x = v / norm
+    v, x = start
     lam = complex(lam)
     previous = np.inf
     for iteration in range(NEWTON_ITERATIONS):
