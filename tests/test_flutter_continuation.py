@@ -83,6 +83,40 @@ def test_pencil_newton_is_newton_eigenpair(problem):
         assert ours[2] <= 3  # quadratic convergence from a start 3e-4 off: the third step is not taken
 
 
+def test_newton_on_its_kept_factorization_reaches_the_polished_root(problem):
+    """``reuse=True`` (the sweep's): after each factorization the steps keep it (residual inverse
+    iteration) while they shrink tenfold.  From starts 3e-4 to 3e-2 off every root at K = 0.8 -- some
+    of them nearer another root than their own after the first step, where the kept LU's iteration
+    stalls at 1e-8 and must factorize again -- the root is newton_eigenpair's polished one (SuperLU's
+    own ordering, to 1e-13) as closely as plain Newton's to the same tolerance is, in fewer LUs."""
+    k = 0.8
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    exact = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    mass_values = problem.pencil.mass_values(k)
+    mats, norms = problem.pencil.coefficients(k, mass_values)
+    factorizations = {"plain": 0, "kept": 0}
+    for b in range(len(exact[0])):
+        reference, x = newton_eigenpair(*mats, exact[0][b], exact[1][:, b])
+        # what the root is determined to: its own error estimate (about 1e-11 on the most damped
+        # and on the slowest roots here, where Newton from the reference itself moves it as much)
+        determined = max(continuation.SWEEP_TOLERANCE * abs(reference), pair_error(*mats, reference, x)[1])
+        for offset in (3e-4j, 1e-2, 3e-2j):
+            start = reference * (1 + offset)
+            plain, kept = PencilNewton(problem.pencil, mass_values), PencilNewton(problem.pencil, mass_values)
+            theirs = plain.solve(start, exact[1][:, b], tolerance=continuation.SWEEP_TOLERANCE)
+            ours = kept.solve(start, exact[1][:, b], tolerance=continuation.SWEEP_TOLERANCE, reuse=True)
+            # as near as the root is determined, or as plain Newton comes
+            assert abs(ours[0] - reference) <= ERROR_SAFETY * max(determined, abs(theirs[0] - reference))
+            assert backward_error(mats, norms, np.array([ours[0]]), ours[1][:, None])[0] < RESIDUAL_TOLERANCE
+            assert kept.factorizations <= plain.factorizations
+            if offset == 3e-4j and abs(theirs[0] - reference) <= determined == continuation.SWEEP_TOLERANCE * abs(reference):
+                # one LU where the tolerance is attainable: the steps after it converge on it
+                assert (kept.factorizations, plain.factorizations) == (1, 2)
+            factorizations["plain"] += plain.factorizations
+            factorizations["kept"] += kept.factorizations
+    assert factorizations["kept"] < 0.7 * factorizations["plain"]  # measured: 159 against 240
+
+
 def previous_state(problem, k):
     """The strategy's state after solving k by Arnoldi (what the next K continues from)."""
     lam_p, shapes = block_inputs(problem, np.array([k]))

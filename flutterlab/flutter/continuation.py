@@ -8,7 +8,9 @@ each branch's root at ``K_{j-1}`` is an excellent start for its root at ``K_j``:
 the one eigenpair (Ruhe's nonlinear inverse iteration, :func:`.eigen.newton_eigenpair`) then
 converges in two or three steps, one sparse LU of ``T(lambda)`` each (about 0.2 ms at 244 DOFs
 with SUPERLU_OPTIONS): about 70 LUs and 27 ms per K (measured, loaded machine scaled to idle)
-against ARPACK's ~85 ms.
+against ARPACK's ~85 ms.  The steps after the first keep its LU (residual inverse iteration,
+:meth:`PencilNewton.solve` with ``reuse``): about 29 LUs per K, 1.08 per branch (issue 23; CPU per
+continued K 33 -> 27.5 ms on a loaded machine).
 
 Start.  The branch's root at ``K_{j-1}`` moved by what the predictor (the reduced problem on the
 followed modes, :class:`.predictor.ModalPredictor`) says it moves:
@@ -116,6 +118,13 @@ PREDICTED_MAC = 0.5
 #: Partial pivoting is kept, and every root's residual is checked anyway.  The refinement of the
 #: crossings does not use them: on the 2,452-DOF asymmetric bridge the eigenvalues they give carry an
 #: error estimate 2-7 times SuperLU's default's (4e-10 against 7e-11), and onsets need those digits.
+#: The sweep's Newton keeps its last factorization while each step on it is at most this fraction of
+#: the one before (:meth:`PencilNewton.solve`, ``reuse``): a digit per step at least, for two solves
+#: where a new LU costs about as much as six (244 DOFs) ...
+REUSE_RATE = 0.1
+#: ... and for at most this many steps more than its factorizations allow.
+REUSE_STEPS = 8
+
 SUPERLU_OPTIONS = {"permc_spec": "NATURAL", "options": {"Equil": False}}
 
 
@@ -153,6 +162,7 @@ class PencilNewton:
         # overwritten at each step: no sparse additions, conversions or format checks
         self._T = pencil.matrix(np.array(mass_values, dtype=complex))
         self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
+        self._residual = pencil.matrix(np.array(mass_values, dtype=complex))
         self.factorizations, self.lu = 0, None
 
     def factorize(self, lam):
@@ -180,7 +190,14 @@ class PencilNewton:
         np.add(2 * lam * self.mass_values, self.pencil.C, out=self._derivative.data)
         return self._derivative @ x
 
-    def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE):
+    def residual(self, lam, x):
+        """``T(lam) x``, assembled on the pattern (the LU is of ``T`` at another point)."""
+        pencil = self.pencil
+        np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._residual.data)
+        self._residual.data += pencil.Ks
+        return self._residual @ x
+
+    def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE, *, reuse=False):
         r"""``(lambda, x, steps)`` near ``(lam, vector)``, ``x`` of unit 2-norm, or None.
 
         Ruhe's iteration as :func:`.eigen.newton_eigenpair`: ``T(lambda_k) u = T'(lambda_k) x_k``,
@@ -189,37 +206,99 @@ class PencilNewton:
         steps fall quadratically (``|s_k| < |s_{k-1}| / 10``), when the next step predicted from
         them, ``|s_k|^3 / |s_{k-1}|^2`` (``e_{k+1} = c e_k^2`` with ``c = |s_k| / |s_{k-1}|^2``),
         is below that: the step it saves would change lambda by less than the tolerance.  None
-        when it does not converge in ``iterations`` steps (no residual check: the caller's).
+        when it does not converge in ``iterations`` factorizations (no residual check: the caller's).
+
+        ``reuse`` (the sweep's continuation): after each factorization ``T(sigma)``, the steps go on
+        with it instead of a new one (residual inverse iteration, Neumaier, SIAM J. Numer. Anal. 22,
+        1985, its eigenvalue update linearized): Newton's step on the bordered system
+        ``T(lambda) x = 0``, ``v^H x = 1`` with ``T(sigma)`` in place of ``T(lambda_j)``,
+
+        .. math::  a = T(\sigma)^{-1} T(\lambda_j) x_j,\quad b = T(\sigma)^{-1} T'(\lambda_j) x_j,\quad
+                   \delta = -\frac{v^H a}{v^H b},\quad \lambda_{j+1} = \lambda_j + \delta,\quad
+                   x_{j+1} = x_j - a - \delta\, b
+
+        (``v^H x_{j+1} = v^H x_j = 1``; at ``sigma = lambda_j`` it is Ruhe's step).  Its fixed point is
+        the eigenpair itself, whatever sigma (the residual ``T(lambda_j) x_j`` drives it), and it
+        converges linearly, at a rate of about ``|sigma - lambda|`` over the distance to the next
+        root: two solves with the kept LU per step, where a new LU costs 5-10 times that at 244 DOFs.
+        The LU is kept while every step is at most :data:`REUSE_RATE` times the one before (else the
+        next step factorizes).  Such a step ends the iteration once it is below the tolerance and
+        follows another on the same LU: its rate is then measured, not predicted (the quadratic
+        prediction from the factorization's step says nothing about it: measured 3.6e-5 where the
+        rate was 1.5e-2), so what is left after it is below ``REUSE_RATE`` times the tolerance.  A
+        step on a kept LU that stalls below ``STAGNATION |lambda|`` a second time, after a new
+        factorization, is the root's round-off (a new LU at the first stall's lambda ends a stall
+        of the iteration itself): the pair before that step is returned.  Measured on the 244-DOF
+        three-span bridge: 1.08 LUs per branch and K against 2.45, the roots within 5e-13 of
+        ``newton_eigenpair``'s polished ones (against 1.3e-11 for plain Newton to the same tolerance).
         """
         start = newton_start(vector)
         if start is None:
             return None
         v, x = start
         lam = complex(lam)
-        previous = None
-        for step_count in range(1, iterations + 1):
-            try:
-                lu = self.factorize(lam)
-            except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
-                return lam, x / np.linalg.norm(x), step_count - 1
-            u = lu.solve(self.derivative_times(lam, x))
-            denominator = v.conj() @ u
-            if denominator == 0 or not np.isfinite(denominator):
-                return None
-            step = abs(1.0 / denominator)
-            lam -= 1.0 / denominator
-            x = u / denominator
+        previous, factorizations, steps = None, 0, 0
+        lu, kept, measured, stalls = None, False, False, 0
+        while True:
+            steps += 1
+            if kept:
+                before = lam, x
+                a = lu.solve(self.residual(lam, x))
+                b = lu.solve(self.derivative_times(lam, x))
+                vb = v.conj() @ b
+                if vb == 0 or not np.isfinite(vb):
+                    return None
+                delta = -(v.conj() @ a) / vb
+                lam += delta
+                x = x - a - delta * b
+                step = abs(delta)
+            else:
+                if factorizations == iterations:
+                    return None
+                factorizations += 1
+                try:
+                    lu = self.factorize(lam)
+                except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
+                    return lam, x / np.linalg.norm(x), steps - 1
+                u = lu.solve(self.derivative_times(lam, x))
+                denominator = v.conj() @ u
+                if denominator == 0 or not np.isfinite(denominator):
+                    return None
+                step = abs(1.0 / denominator)
+                lam -= 1.0 / denominator
+                x = u / denominator
             scale = max(abs(lam), 1.0)
             bound = tolerance * scale
-            quadratic = previous is not None and step < 0.1 * previous and step ** 3 <= bound * previous ** 2
-            # round-off of the factorization, as in newton_eigenpair: steps that no longer halve
-            stagnant = step_count >= 3 and step < STAGNATION * scale and step > 0.5 * previous
-            if step <= bound or quadratic or stagnant:
+            if kept:
+                # a step on the kept LU is small also where that iteration barely moves (its rate
+                # near 1, sigma as near another root): it ends the iteration only below the
+                # tolerance and REUSE_RATE times the step before on the same LU (a measured rate) ...
+                stalled = step > REUSE_RATE * previous
+                done = measured and step <= bound and not stalled
+                # ... or where it stalls below STAGNATION a second time, on a second LU: the
+                # round-off of the root (a factorization at the first stall's lambda removes a stall
+                # of the iteration itself, whose rate it brings down to ~c |sigma - lambda|); that
+                # step is round-off, the pair before it (a factorization's step) the result
+                stalls += stalled and step < STAGNATION * scale
+                if stalls == 2:
+                    lam, x = before
+                    done = True
+            else:
+                # (after steps on the kept LU, ``previous`` is the last of them: c = step / previous^2
+                # then over-estimates c, as that step shrank the error by a rate c |sigma - lambda|
+                # >= c previous)
+                quadratic = previous is not None and step < 0.1 * previous and step ** 3 <= bound * previous ** 2
+                # round-off of the factorization, as in newton_eigenpair: steps that no longer halve
+                stagnant = steps >= 3 and step < STAGNATION * scale and step > 0.5 * previous
+                done = step <= bound or quadratic or stagnant
+            if done:
                 if not np.all(np.isfinite(x)):
                     return None
-                return lam, x / np.linalg.norm(x), step_count
+                return lam, x / np.linalg.norm(x), steps
+            # keep the LU after a factorization, and then while the steps shrink by REUSE_RATE
+            measured = kept
+            kept = reuse and (not kept or step <= REUSE_RATE * previous) and steps < iterations + REUSE_STEPS
             previous = step
-        return None
 
 
 class ContinuationStrategy:
@@ -312,7 +391,7 @@ class ContinuationStrategy:
         cost_before = previous["cost"][starts[2]]
         # the checks of one branch right after its Newton: a failing K costs only the branches before
         for b in np.flatnonzero(~settled):
-            pair = newton.solve(start[b], X0[:, b], tolerance=SWEEP_TOLERANCE)
+            pair = newton.solve(start[b], X0[:, b], tolerance=SWEEP_TOLERANCE, reuse=True)
             if pair is None:
                 return self._fail(f"Newton did not converge (branch {b})")
             lam[b], X[:, b] = pair[0], pair[1]
