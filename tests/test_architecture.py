@@ -34,8 +34,11 @@ LAZY_ALLOWED = ("matplotlib", "tqdm", "distributed", "dask", "papermill", "nbcon
                 "IPython", "ipykernel")
 #: And, in the derivative tables' package only, the heavy libraries of its interpolation and its
 #: DataFrame views: `flutterlab check table.csv` reads a table without them, which made its start
-#: about four times faster (issue 22; tests/test_cli.py checks what that command imports).
-LAZY_FOR_FAST_START = {"flutterlab.derivatives": ("pandas", "scipy.interpolate", "scipy.special")}
+#: about four times faster (issue 22; tests/test_cli.py checks what that command imports).  In the
+#: command's workflow, the buffeting run's modules (and through them scipy.interpolate), which
+#: `flutterlab flutter` does not use (issue 23; tests/test_cli.py checks that command's imports too).
+LAZY_FOR_FAST_START = {"flutterlab.derivatives": ("pandas", "scipy.interpolate", "scipy.special"),
+                       "flutterlab.app.workflow": ("flutterlab.buffeting", "flutterlab.wind", "flutterlab.flutter.pk")}
 ARCHITECTURE = ROOT / "ARCHITECTURE.md"
 #: Where users read module names: each name there must exist (and not be a forwarded old one).
 DOCUMENTS = [ARCHITECTURE, ROOT / "README.md", *sorted((ROOT / "book").glob("*.md")), ROOT / "data" / "README.md"]
@@ -80,8 +83,7 @@ def test_imports_inside_functions_are_only_optional_heavy_dependencies(graph):
                       if module == package or module.startswith(package + ".") for name in names]
         return target.split(".")[0] in LAZY_ALLOWED or any(target == n or target.startswith(n + ".") for n in fast_start)
 
-    lazy = [(module, target, line) for module, target, line in graph.function_imports
-            if target.startswith("flutterlab") or not allowed(module, target)]
+    lazy = [(module, target, line) for module, target, line in graph.function_imports if not allowed(module, target)]
     assert lazy == []
 
 

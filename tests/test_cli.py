@@ -153,6 +153,29 @@ def test_checking_a_table_imports_neither_the_solvers_nor_pandas_nor_scipy():
     assert "numpy.ma" not in loaded
 
 
+#: What ``flutterlab flutter --model`` (analytic derivatives, no --out) must not import: the buffeting run's
+#: modules brought scipy.interpolate, about 0.1 s of the three-span bridge's 3.5 s (issue 23); the plot's,
+#: the report's, the derivation's and the cluster's libraries are not on its path either.
+HEAVY_FOR_FLUTTER = ("scipy.interpolate", "matplotlib", "sympy", "IPython", "papermill", "nbformat", "distributed",
+                     "flutterlab.buffeting", "flutterlab.wind", "flutterlab.flutter.pk", "flutterlab.app.html_report",
+                     "flutterlab.symbolic")
+
+
+def test_a_flutter_run_on_a_model_imports_no_buffeting_no_plot_no_interpolation():
+    """The command's own import path, in a fresh interpreter (what is loaded, not how long it takes)."""
+    script = ("import contextlib, io, json, sys\n"
+              "from flutterlab.app.command import main\n"
+              "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+              f"    status = main(['flutter', '--model', {str(AIRFOIL)!r}])\n"
+              "print(json.dumps([status, out.getvalue(), sorted(sys.modules)]))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    assert done.returncode == 0, done.stderr
+    status, out, loaded = json.loads(done.stdout.splitlines()[-1])
+    assert status == 0 and "critical: U = " in out and "flutterlab.flutter.direct" in loaded
+    assert [m for m in loaded if m in HEAVY_FOR_FLUTTER or m.startswith(tuple(h + "." for h in HEAVY_FOR_FLUTTER))] == []
+
+
 def test_the_command_runs_on_one_blas_thread_unless_the_user_chose():
     """From its own command line (argv None) the command sets one BLAS thread before numpy loads;
     a thread count the environment gives is kept."""

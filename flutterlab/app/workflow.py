@@ -23,15 +23,15 @@ from ..errors import AnalysisInputError, WindDataError
 from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, SUBDIVISIONS
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
-from ..buffeting import buffeting, design_summary, stable_speeds
-from ..buffeting.design import THRESHOLDS
 from ..flutter.direct import direct
 from ..flutter.multimode import multimode
-from ..flutter.pk import searched as pk_searched
 from ..flutter.result import limiting_branch
 from ..modes import Modes
-from ..wind import StaticCoefficients, Wind, read_wind
 from .check import CSV_UNITS  # the units of the tables, shared with `flutterlab check`
+
+# The buffeting run's modules (flutterlab.buffeting, flutterlab.wind, and the p-k's flutterlab.flutter.pk)
+# are imported inside the functions that use them: `flutterlab flutter` needs none of them, and they
+# brought scipy.interpolate, about 0.1 s of its 3.5 s on the three-span bridge (issue 23).
 
 #: Air density and damping ratio of a direct analysis when the caller gives none.
 MODEL_DEFAULTS = {"rho": AIR_DENSITY, "damping": DAMPING_RATIO}
@@ -295,6 +295,8 @@ def in_wind_summary(table, result=None):
     """Per p-k branch (:func:`flutterlab.flutter.pk.searched`): the speeds at which it has a p-k root
     and how many roots had each outcome; with a K sweep ``result``, where the two damping ratios
     differ most over the speeds both have, and by how much (:data:`PK_AND_K_SWEEP` says why)."""
+    from ..flutter.pk import searched as pk_searched
+
     frame = pk_searched(table)
     if result is not None:
         largest = []
@@ -352,6 +354,8 @@ def read_wind_inputs(wind_file, coefficients_file=None, incidence=0.0, B=None):
     the coefficient table ``coefficients_file`` at ``incidence`` (degrees), which replaces the wind
     file's coefficients (its B defaults to ``B``, the deck width of the structure, when the table does
     not give it)."""
+    from ..wind import StaticCoefficients, Wind, read_wind
+
     if not wind_file:
         raise WindDataError("buffeting needs a wind file (--wind wind.json: turbulence, see data/README.md)")
     wind = read_wind(wind_file)
@@ -507,11 +511,16 @@ class BuffetingReport:
 
 
 def buffeting_report(inputs: Inputs, wind_file, coefficients_file=None, incidence=0.0, speeds=None, U_ref=None,
-                     factor=1.0, thresholds=THRESHOLDS, admittance=None, continuation="quasi-steady", rho=None,
+                     factor=1.0, thresholds=None, admittance=None, continuation="quasi-steady", rho=None,
                      damping=None, use=None, subdivisions=SUBDIVISIONS) -> BuffetingReport:
     """The buffeting section of ``flutterlab report``: the response at ``speeds`` (m/s; None: the default
     :data:`N_REPORT_SPEEDS` below the onset; those at or above 97 % of the onset or the divergence speed
-    are left out and listed) and, with ``U_ref``, the design summary (:func:`flutterlab.buffeting.design_summary`)."""
+    are left out and listed) and, with ``U_ref``, the design summary (:func:`flutterlab.buffeting.design_summary`;
+    ``thresholds`` None: its own, :data:`flutterlab.buffeting.design.THRESHOLDS`)."""
+    from ..buffeting import buffeting, design_summary, stable_speeds
+    from ..buffeting.design import THRESHOLDS
+
+    thresholds = THRESHOLDS if thresholds is None else thresholds
     B = inputs.modes.B_ref if inputs.modes is not None else None
     wind = read_wind_inputs(wind_file, coefficients_file, incidence, B=B)
     derivatives = inputs.derivatives
