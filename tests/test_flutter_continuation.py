@@ -117,6 +117,23 @@ def test_newton_on_its_kept_factorization_reaches_the_polished_root(problem):
     assert factorizations["kept"] < 0.7 * factorizations["plain"]  # measured: 159 against 240
 
 
+def test_the_continued_roots_are_polished_as_newton_eigenpair_polishes(problem):
+    """checked_roots' refinement of a continued root (ContinuationStrategy.polisher: the pencil's arrays,
+    the kept LU) lands where newton_eigenpair does from the same start, to what the root is determined."""
+    k = 0.8
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    exact = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    mass_values = problem.pencil.mass_values(k)
+    mats, norms = problem.pencil.coefficients(k, mass_values)
+    polish = problem.continuation.polisher(mass_values, mats, norms)
+    for b in range(len(exact[0])):
+        start = exact[0][b] * (1 + 1e-7j)  # a root off by more than the sweep's tolerance
+        ours, theirs = polish(start, exact[1][:, b]), newton_eigenpair(*mats, start, exact[1][:, b])
+        determined = max(1e-13 * abs(theirs[0]), pair_error(*mats, *theirs)[1])
+        assert abs(ours[0] - theirs[0]) <= ERROR_SAFETY * determined
+        assert backward_error(mats, norms, np.array([ours[0]]), ours[1][:, None])[0] < RESIDUAL_TOLERANCE
+
+
 def previous_state(problem, k):
     """The strategy's state after solving k by Arnoldi (what the next K continues from)."""
     lam_p, shapes = block_inputs(problem, np.array([k]))

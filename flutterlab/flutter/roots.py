@@ -36,7 +36,7 @@ def band_shift(lam) -> complex:
     return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
 
 
-def checked_roots(mats, norms, lam, X, K, error=None):
+def checked_roots(mats, norms, lam, X, K, error=None, polish=None):
     """The roots with their error estimates, every one verified.
 
     A pair whose backward error exceeds RESIDUAL_TOLERANCE is refined by Newton, else the solve
@@ -46,15 +46,19 @@ def checked_roots(mats, norms, lam, X, K, error=None):
     root whose error estimate exceeds ACCURACY |lambda|, or whose damping's sign the solve does
     not resolve (estimate above |sigma| / ERROR_SAFETY, but above round-off), is polished by
     Newton too.  ``error``: the estimates when the caller has them (a projected solve, whose
-    Galerkin pairs make :func:`.sparse.error_estimate` read zero).  Returns ``(lam, X, error)``.
+    Galerkin pairs make :func:`.sparse.error_estimate` read zero).  ``polish(lam, x) -> (lam, x) | None``:
+    the refinement (default :func:`.eigen.newton_eigenpair` on ``mats``; one that converges to the same
+    tolerance and checks the same residual).  Returns ``(lam, X, error)``.
     """
+    if polish is None:
+        polish = lambda lam, x: newton_eigenpair(*mats, lam, x)  # noqa: E731
     lam, X = np.array(lam), np.array(X)
     eta = backward_error(mats, norms, lam, X)
     error = error_estimate(mats, lam, X) if error is None else np.array(error, dtype=float)
     unresolved = ((ERROR_SAFETY * error >= np.abs(lam.real)) & (error > POLISHED * np.abs(lam))) | \
         (error > ACCURACY * np.abs(lam))
     for b in np.flatnonzero(~(eta < RESIDUAL_TOLERANCE) | unresolved):
-        refined = newton_eigenpair(*mats, lam[b], X[:, b])
+        refined = polish(lam[b], X[:, b])
         if refined is None:
             if eta[b] < RESIDUAL_TOLERANCE:
                 continue  # an acceptable root that Newton could not improve: keep it, with its error
