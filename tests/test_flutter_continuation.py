@@ -46,7 +46,8 @@ def arnoldi_roots(problem, K):
 def test_the_problem_below_projected_dof_continues(problem):
     assert problem.n < direct_module.PROJECTED_DOF
     assert problem.continuing and not problem.projecting
-    assert [len(b) for b in problem.blocks(np.geomspace(0.1, 6.0, 41))] == [14, 14, 13]  # <= CONTINUATION_BLOCK_K, even
+    # <= CONTINUATION_BLOCK_K, even, and two: a pool of two workers solves them side by side
+    assert [len(b) for b in problem.blocks(np.geomspace(0.1, 6.0, 41))] == [21, 20]
 
 
 def test_continued_roots_are_arnoldis_and_the_dense_ones(problem):

@@ -69,9 +69,15 @@ EXTRA_MODES = 10
 #: than 8 (509 against 464 for 44 K, about 2 % of its serial time), and let two workers balance 11
 #: blocks instead of 6: 1.55-1.59 times the serial speed against 1.32-1.51 (benchmarks/bench_cluster.py).
 BLOCK_K = 4
-#: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.08 s
-#: at 244 DOFs), each further one Newton steps (about 0.03 s): longer blocks, fewer searches.
-CONTINUATION_BLOCK_K = 16
+#: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.1 s
+#: at 244 DOFs), each further one Newton steps (about 0.027 s): longer blocks, fewer searches.  At most
+#: this many K per block ...
+CONTINUATION_BLOCK_K = 24
+#: ... and, for more K than this, two blocks at least: a pool of two workers solves them side by side
+#: (the default grid's 41 K: 21 and 20, where 16 K per block cut them in 3 and a serial run searched
+#: once more; every grid is cut into no more blocks than by 16 K per block, and into two or more
+#: wherever that cut made two or more).
+CONTINUATION_SPLIT_K = 16
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -172,9 +178,10 @@ class DirectProblem:
     def blocks(self, K) -> list:
         """The K of a sweep cut into the blocks :meth:`solve_block` solves, each a task on a cluster,
         the same serially: as few blocks of consecutive K as hold at most BLOCK_K each (fewer when
-        memory limits the dense stack; CONTINUATION_BLOCK_K below PROJECTED_DOF, where the
-        continuation strategy solves each block's first K by Arnoldi), their sizes differing by one
-        at most.
+        memory limits the dense stack), their sizes differing by one at most.  Below PROJECTED_DOF,
+        where the continuation strategy solves each block's first K by Arnoldi, at most
+        CONTINUATION_BLOCK_K each, and two at least for more than CONTINUATION_SPLIT_K K (a pool of
+        two workers then solves two blocks side by side).
 
         Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
         the sweep waits for the last: with blocks of 8, the 41 K of the default grid as 8, 8, 8, 8, 8
@@ -182,8 +189,13 @@ class DirectProblem:
         The cut depends on the number of K only, never on the workers, so the roots stay the serial ones.
         """
         K = np.asarray(K, dtype=float)
-        size = CONTINUATION_BLOCK_K if self.continuing else min(self.chunk, BLOCK_K)
-        return list(np.array_split(K, -(-len(K) // size))) if len(K) else []
+        if not len(K):
+            return []
+        if self.continuing:
+            count = max(-(-len(K) // CONTINUATION_BLOCK_K), 2 if len(K) > CONTINUATION_SPLIT_K else 1)
+        else:
+            count = -(-len(K) // min(self.chunk, BLOCK_K))
+        return list(np.array_split(K, count))
 
     def solve_block(self, K) -> tuple[Eigen, dict]:
         """``(Eigen, counts)``: the followed roots at each K of the block, and how they were solved.
