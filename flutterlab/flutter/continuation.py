@@ -163,7 +163,7 @@ class PencilNewton:
         # overwritten at each step: no sparse additions, conversions or format checks
         self._T = pencil.matrix(np.array(mass_values, dtype=complex))
         self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
-        self._residual = pencil.matrix(np.array(mass_values, dtype=complex))
+        self._stacked = None  # [Mt; C; K_s], on the first step on a kept LU
         self.factorizations, self.lu = 0, None
 
     def factorize(self, lam):
@@ -191,12 +191,12 @@ class PencilNewton:
         np.add(2 * lam * self.mass_values, self.pencil.C, out=self._derivative.data)
         return self._derivative @ x
 
-    def residual(self, lam, x):
-        """``T(lam) x``, assembled on the pattern (the LU is of ``T`` at another point)."""
-        pencil = self.pencil
-        np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._residual.data)
-        self._residual.data += pencil.Ks
-        return self._residual @ x
+    def products(self, x):
+        """``(Mt x, C x, K_s x)``, in one sparse product (:meth:`.sparse.SparsePencil.stacked`): the
+        steps on a kept LU need ``T(lambda) x`` and ``T'(lambda) x`` at a lambda it was not formed at."""
+        if self._stacked is None:
+            self._stacked = self.pencil.stacked(self.mass_values)
+        return (self._stacked @ x).reshape(3, -1)
 
     def solve(self, lam, vector, iterations=NEWTON_ITERATIONS, tolerance=NEWTON_TOLERANCE, *, reuse=False):
         r"""``(lambda, x, steps)`` near ``(lam, vector)``, ``x`` of unit 2-norm, or None.
@@ -244,8 +244,9 @@ class PencilNewton:
             steps += 1
             if kept:
                 before = lam, x
-                a = lu.solve(self.residual(lam, x))
-                b = lu.solve(self.derivative_times(lam, x))
+                Mx, Cx, Kx = self.products(x)
+                ab = lu.solve(np.column_stack(((lam * Mx + Cx) * lam + Kx, 2 * lam * Mx + Cx)))
+                a, b = ab[:, 0], ab[:, 1]
                 vb = v.conj() @ b
                 if vb == 0 or not np.isfinite(vb):
                     return None
@@ -261,7 +262,11 @@ class PencilNewton:
                     lu = self.factorize(lam)
                 except RuntimeError:  # exactly singular: lam is an eigenvalue already (the residual tells)
                     return lam, x / np.linalg.norm(x), steps - 1
-                u = lu.solve(self.derivative_times(lam, x))
+                if reuse:
+                    Mx, Cx, _ = self.products(x)
+                    u = lu.solve(2 * lam * Mx + Cx)
+                else:
+                    u = lu.solve(self.derivative_times(lam, x))
                 denominator = v.conj() @ u
                 if denominator == 0 or not np.isfinite(denominator):
                     return None

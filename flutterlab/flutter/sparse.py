@@ -79,6 +79,20 @@ class SparsePencil:
     def matrix(self, values):
         return sp.csc_matrix((values, self.indices, self.indptr), shape=(self.n, self.n))
 
+    def stacked(self, mass_values) -> sp.csc_matrix:
+        """``[Mt; C; K_s]`` as one csc (3n, n) matrix: its product with x is ``(Mt x, C x, K_s x)`` in
+        one sparse product (``T(lambda) x`` and ``T'(lambda) x`` at any lambda from them)."""
+        if not hasattr(self, "_stack_layout"):
+            # where each of the three value arrays lands in the stacked matrix (a column of it holds
+            # column j of Mt, then of C and of K_s with their rows moved down by n and 2n); coded
+            # from 1, as a sparse stacking may drop a stored zero
+            codes = [self.matrix(np.arange(1, self.nnz + 1, dtype=float) + i * self.nnz) for i in range(3)]
+            stack = sp.vstack(codes, format="csc")
+            self._stack_layout = (stack.data.astype(np.int64) - 1, stack.indices, stack.indptr)
+        order, indices, indptr = self._stack_layout
+        values = np.concatenate([mass_values, self.C, self.Ks])[order]
+        return sp.csc_matrix((values, indices, indptr), shape=(3 * self.n, self.n))
+
     def mass_values(self, K: float) -> np.ndarray:
         """Values of ``M + A_ae(K)`` on the pattern."""
         w = self.rho * np.atleast_1d(self._weights(np.array([K])))[0]
