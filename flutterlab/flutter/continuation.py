@@ -9,8 +9,8 @@ the one eigenpair (Ruhe's nonlinear inverse iteration, :func:`.eigen.newton_eige
 converges in two or three steps, one sparse LU of ``T(lambda)`` each (about 0.2 ms at 244 DOFs
 with SUPERLU_OPTIONS): about 70 LUs and 27 ms per K (measured, loaded machine scaled to idle)
 against ARPACK's ~85 ms.  The steps after the first keep its LU (residual inverse iteration,
-:meth:`PencilNewton.solve` with ``reuse``): about 29 LUs per K, 1.08 per branch (issue 23; CPU per
-continued K 33 -> 27.5 ms on a loaded machine).
+:meth:`PencilNewton.solve` with ``reuse``): about 28 LUs per K, 1.07 per branch (issue 23; CPU per
+continued K 28.8 -> 23.4 ms, the default grid's blocks, min of 8 on a loaded machine).
 
 Start.  The branch's root at ``K_{j-1}`` moved by what the predictor (the reduced problem on the
 followed modes, :class:`.predictor.ModalPredictor`) says it moves:
@@ -230,7 +230,7 @@ class PencilNewton:
         step on a kept LU that stalls below ``STAGNATION |lambda|`` a second time, after a new
         factorization, is the root's round-off (a new LU at the first stall's lambda ends a stall
         of the iteration itself): the pair before that step is returned.  Measured on the 244-DOF
-        three-span bridge: 1.08 LUs per branch and K against 2.45, the roots within 5e-13 of
+        three-span bridge: 1.07 LUs per branch and K against 2.45, the roots within 5e-13 of
         ``newton_eigenpair``'s polished ones (against 1.3e-11 for plain Newton to the same tolerance).
         """
         start = newton_start(vector)
