@@ -376,3 +376,25 @@ def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
         sizes = [len(b) for b in blocks]
         assert max(sizes) <= size and len(blocks) == -(-n_K // size)
         assert max(sizes) - min(sizes) <= 1
+
+
+@pytest.mark.filterwarnings("ignore:air density")
+@pytest.mark.filterwarnings("ignore:direct. mass ratio")
+@pytest.mark.filterwarnings("ignore:direct. inertia ratio")
+def test_a_double_natural_frequency_keeps_both_its_branches():
+    """The three-span bridge has two pairs of modes of one frequency each (T-S-2 and T-A-2,
+    T-S-5 and T-A-4, 1e-12 apart).  In thin air nothing parts them, and the Arnoldi search, from
+    one start vector, found one root of each pair: the other branch took the mirror root
+    -2.44i of V-S-1 and a root of 20.9 rad/s.  Reference: the dense solver (every root of the
+    companion problem); a missed root is off by its whole size, the dense roots are accurate to
+    about 5e-9 here."""
+    model = read_model(MODEL.parent / "three_span_cable_stayed.json")
+    omega = modal(model, 30).omega
+    assert np.min(np.diff(np.sort(omega)) / omega[1:]) < 1e-9  # the double frequencies
+    K = np.geomspace(1.0, 1.2, 3)
+    results = [direct(model, rho=1e-3, damping=0.005, K=K, solver=solver) for solver in ("dense", "sparse")]
+    roots = [r.branches.sort_values(["K", "omega"]) for r in results]
+    assert (roots[1]["omega"] > 0).all()
+    np.testing.assert_allclose(roots[1]["omega"], roots[0]["omega"], rtol=1e-7)
+    np.testing.assert_allclose(roots[1]["sigma"], roots[0]["sigma"], rtol=1e-7, atol=1e-7 * omega.max())
+    assert roots[1]["mode"].tolist() == roots[0]["mode"].tolist()

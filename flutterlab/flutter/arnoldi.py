@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .matching import select_continuing
+from .matching import assignment_cost, mac_matrix, select_continuing
 from .roots import band_shift, branch_groups, checked_roots
 from .sparse import SolverError, SparsePencil, factorize
 
@@ -68,6 +68,16 @@ ENLARGEMENTS = 3
 MIN_RADIUS = 0.05
 #: Two shifts' roots closer than this (relative) are one root.
 DUPLICATE = 1e-7
+#: A chosen root whose shape correlates less than this with its branch's predicted shape (MAC) was
+#: missed by the group's search (a double root: :meth:`ArnoldiStrategy._recover_missed`).  The
+#: prediction is the reduced modal problem on the followed modes: with the strongly coupled
+#: Storebaelt derivatives on the three-span bridge it still correlates 0.6 or more with every root
+#: at K = 0.18; a missed double root's stand-in correlates 0.0.
+MISSED_MAC = 0.1
+#: ... and gets a search of its own for this many roots about its prediction.
+OWN_SEARCH_ROOTS = 6
+#: Vectors of one root with a QR diagonal below this (relative) do not span its eigenspace.
+DEPENDENT = 1e-6
 
 
 @dataclass(frozen=True)
@@ -130,8 +140,42 @@ class ArnoldiStrategy:
                     ks[g], found[g], complete = int(np.ceil(1.5 * ks[g])) + EXTRA_ROOTS, None, False
             if complete:
                 break
-        lam, X, error = checked_roots(found[0].mats, found[0].norms, lam_c[pick], X[:, pick], K)
+        lam, X = self._recover_missed(K, lam_p, shapes_p, lam_c[pick], X[:, pick])
+        lam, X, error = checked_roots(found[0].mats, found[0].norms, lam, X, K)
         return lam, X.astype(self.vector_dtype), error
+
+    def _recover_missed(self, K, lam_p, shapes_p, lam, X):
+        """The chosen roots, with those the group's search missed found again.
+
+        A Krylov space from one start vector holds one vector of each eigenspace: of a double
+        root (two identical towers' torsion modes, with no wind force to part them) the search
+        finds one, and the assignment gives the second branch whatever root is left, a mirror
+        root ``-i omega`` or the next mode's, with a shape orthogonal to its own (MAC 0).  Such
+        a branch gets a search of its own, from its predicted shape, and the branches that share
+        one root get the eigenspace's vectors nearest their predicted shapes."""
+        unit = shapes_p / np.linalg.norm(shapes_p, axis=0)
+        correlation = np.abs(np.einsum("ib,ib->b", unit.conj(), X)) ** 2
+        missed = np.flatnonzero(correlation < MISSED_MAC)
+        if not missed.size:
+            return lam, X
+        lam, X = lam.copy(), X.copy()
+        for b in missed:
+            own = shift_invert(self.pencil, K, lam_p[b], OWN_SEARCH_ROOTS,
+                               np.concatenate([shapes_p[:, b], lam_p[b] * shapes_p[:, b]]))
+            mac = mac_matrix(unit[:, b:b + 1], own.X)
+            c = int(np.argmin(assignment_cost(mac, lam_p[b:b + 1], lam_p[b:b + 1], own.lam)[0]))
+            lam[b], X[:, b] = own.lam[c], own.X[:, c]
+        for b in missed:
+            shared = np.flatnonzero(np.abs(lam - lam[b]) <= DUPLICATE * max(abs(lam[b]), 1.0))
+            if shared.size < 2:
+                continue
+            basis, r = np.linalg.qr(X[:, shared])
+            if np.abs(np.diag(r)).min() < DEPENDENT * np.abs(np.diag(r)).max():
+                raise SolverError(f"sparse solve at K = {K:.6g}: {shared.size} branches share the root "
+                                  f"{lam[b]:.6g}, whose eigenvectors were not all found")
+            projected = basis @ (basis.conj().T @ unit[:, shared])
+            X[:, shared] = projected / np.linalg.norm(projected, axis=0)
+        return lam, X
 
     def _roots_within(self, lam_p, centre, radius) -> int:
         """How many roots lie within radius of centre: the predicted branches and their mirror
