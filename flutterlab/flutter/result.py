@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from scipy.optimize import linear_sum_assignment
 
 from .plots import plot_branches
 from .sensitivity import sensitivity as onset_sensitivity
@@ -189,15 +190,39 @@ def modal_participation(modes, vector, numbers) -> pd.DataFrame:
     })
 
 
+def distinct_names(shares, labels, captured=None, beyond=None) -> list:
+    """One structural mode per branch: ``shares[b, r]`` is mode r's share of branch b (rows sum to
+    at most 1), and each branch is named after a mode of its own, the one-to-one assignment of
+    branches to modes with the largest total share (:func:`scipy.optimize.linear_sum_assignment`).
+
+    Naming each branch after its largest share alone can name two branches after one mode: where
+    the derivatives couple a torsional branch to a vertical mode strongly already at the lowest wind
+    speed, the vertical mode dominates both.  Where every branch's largest share is its own, the
+    assignment is exactly that.  A branch with ``captured[b]`` below one half is not named after a
+    mode: ``beyond`` (e.g. "beyond mode 30"), and, when several are, numbered in order of
+    frequency ("beyond mode 30 (2)")."""
+    shares = np.asarray(shares, dtype=float)
+    inside = np.arange(shares.shape[0]) if captured is None else np.flatnonzero(np.asarray(captured) >= 0.5)
+    rows, cols = linear_sum_assignment(-shares[inside])
+    names = [None] * shares.shape[0]
+    for b, r in zip(inside[rows], cols):
+        names[b] = labels[r]
+    outside = [b for b in range(shares.shape[0]) if names[b] is None]  # more branches than modes, or beyond
+    for i, b in enumerate(outside):
+        names[b] = beyond if len(outside) == 1 else f"{beyond} ({i + 1})"
+    return names
+
+
 def modal_branch_names(modes):
-    """``names_of(tracked)``: each multi-mode branch named after the structural mode that dominates
-    it at the lowest wind speed."""
+    """``names_of(tracked)``: each multi-mode branch named after a structural mode of its own, the one
+    that dominates it at the lowest wind speed (:func:`distinct_names`: mass-weighted shares)."""
     labels = list(modes.labels)
     mass = np.sqrt(np.asarray(modes.generalized_mass, dtype=float))
 
     def names_of(tracked):
-        dominant = np.argmax(mass[:, None] * np.abs(tracked.vectors[-1]), axis=0)
-        return [labels[r] for r in dominant]
+        weighted = np.abs(mass[:, None] * tracked.vectors[-1]) ** 2
+        return distinct_names((weighted / weighted.sum(axis=0)).T, labels,
+                              beyond=f"beyond mode {len(labels)}")
 
     return names_of
 
@@ -208,15 +233,16 @@ def _modal_coordinates(modes, asm, vectors):
 
 
 def direct_branch_names(modes, asm):
-    """``names_of(tracked)``: each direct branch named after the natural mode that dominates it at the
-    lowest wind speed, or "beyond mode m" when the computed modes capture less than half of it."""
+    """``names_of(tracked)``: each direct branch named after a natural mode of its own, the one that
+    dominates it at the lowest wind speed (:func:`distinct_names`: shares of the mass norm), or
+    "beyond mode m" when the computed modes capture less than half of it."""
     def names_of(tracked):
-        y = _modal_coordinates(modes, asm, tracked.vectors[-1])
-        captured = np.sum(np.abs(y) ** 2, axis=0)
-        mnorm = np.real(np.einsum("ib,ib->b", tracked.vectors[-1].conj(), asm.M @ tracked.vectors[-1]))
-        dominant = np.argmax(np.abs(y), axis=0)
-        return [modes.labels[r] if captured[b] > 0.5 * mnorm[b] else f"beyond mode {len(modes.labels)}"
-                for b, r in enumerate(dominant)]
+        vectors = tracked.vectors[-1]
+        y = _modal_coordinates(modes, asm, vectors)
+        mnorm = np.real(np.einsum("ib,ib->b", vectors.conj(), asm.M @ vectors))
+        shares = (np.abs(y) ** 2 / mnorm).T
+        return distinct_names(shares, list(modes.labels), captured=shares.sum(axis=1),
+                              beyond=f"beyond mode {len(modes.labels)}")
 
     return names_of
 
