@@ -128,3 +128,80 @@ def test_the_papers_steps_6_7_pair_the_lowest_speed_with_another_crossings_frequ
     onset_text, restabilization_text = map(float, re.findall(r"at ([0-9.]+) rad/s", row.consequence))
     assert onset_text == round(result.critical.omega, 3)
     assert restabilization_text == round(paper_omega, 3)
+
+
+def _roots(problem, K):
+    """Every root of Eq. (14) at K with oscillating motion: ``(lam, X)`` (the dense companion problem)."""
+    from flutterlab.flutter.eigen import companion_roots
+
+    mats = [m.toarray() if hasattr(m, "toarray") else np.asarray(m) for m in problem.matrices(K)]
+    lam, X = companion_roots(mats[0][None], mats[1], mats[2])
+    up = np.flatnonzero(lam[0].imag > 1e-8 * np.abs(lam[0]))  # not the overdamped real roots
+    return lam[0][up], X[0][:, up]
+
+
+def _jump(problem, K0, K1):
+    """A crossing whose two ends are two different roots: at K0 the torsional branch, unstable, at
+    K1 the lowest (heave) branch, stable (as where a tracked branch passes between two roots unseen)."""
+    from flutterlab.flutter.onset import Crossing
+
+    lam, X = _roots(problem, K0)
+    j = np.argmax(lam.real)
+    lam_b, X_b = _roots(problem, K1)
+    i = np.argmin(lam_b.imag)
+    (lam0, lam1) = lam[j], lam_b[i]
+    s0, s1 = lam0.real, lam1.real
+    K_f = (s1 * K0 - s0 * K1) / (s1 - s0)
+    w_f = (s1 * lam0.imag - s0 * lam1.imag) / (s1 - s0)
+    return Crossing(0, "onset", K_f, w_f, problem.B_ref * w_f / K_f, interval=(K0, K1),
+                    ends=((lam0, X[:, j]), (lam1, X_b[:, i])))
+
+
+def test_a_jump_between_two_roots_is_an_unresolved_crossing_never_the_critical_one():
+    """Reference: the two roots themselves (the dense companion problem): the torsional one is
+    unstable across the interval, the heave one stable, so no zero of one root's damping lies
+    between the ends, and the refinement must not report one (on main it reported the jump, with
+    sigma of the order of the jump, as an onset)."""
+    from test_flutter_direct import cantilever
+    from flutterlab.flutter.direct import direct_problem
+    from flutterlab.flutter.onset import refine
+    from flutterlab.flutter.result import critical_state
+
+    problem = direct_problem(cantilever(8), damping=0.005, solver="dense")[0]
+    K0, K1 = 0.50, 0.56  # below the torsional onset (K about 0.69): torsion unstable
+    crossing = _jump(problem, K0, K1)
+    (lam0, _), (lam1, _) = crossing.ends
+    assert lam0.real > 0 > lam1.real and lam1.imag < 0.8 * lam0.imag  # two roots, not one
+    torsion, heave = lam0, lam1
+    for K in np.linspace(K0, K1, 7):  # each root followed by continuity keeps its sign
+        lam, _ = _roots(problem, K)
+        torsion, heave = lam[np.argmin(np.abs(lam - torsion))], lam[np.argmin(np.abs(lam - heave))]
+        assert torsion.real > 0 > heave.real
+    refined = refine(crossing, problem, problem.B_ref)
+    assert not refined.resolved and refined.kind == "unresolved onset"
+    assert (refined.U, refined.omega, refined.K) == (crossing.U_interp, crossing.omega_interp, crossing.K_interp)
+    assert np.isnan(refined.sigma) and abs(refined.jump_sigma) > 1e-3 * abs(lam1)
+    assert critical_state([refined], ["T-1"]) is None
+
+
+def test_the_outcome_says_where_an_unresolved_onset_lies():
+    import dataclasses
+
+    from test_flutter_direct import cantilever
+    from flutterlab.app.workflow import verdict
+    from flutterlab.flutter import direct
+    from flutterlab.flutter.analysis import solve_grid
+    from flutterlab.flutter.onset import refine
+    from flutterlab.flutter.result import onset_table, summary_message
+
+    result = direct(cantilever(8), damping=0.005, K=np.geomspace(0.5, 0.6, 3), solver="dense")
+    problem = result.problem
+    jump = refine(_jump(problem, 0.50, 0.56), problem, problem.B_ref)
+    tracked = solve_grid(problem, np.geomspace(0.5, 0.6, 3), False)
+    message = summary_message(None, [jump], tracked, problem.B_ref, (0.5, 0.6), ["V-1", "T-1"] * 15)
+    (lam0, _), _ = jump.ends
+    assert "no onset is resolved there" in message
+    assert f"a root is unstable at {problem.B_ref * lam0.imag / 0.50:.4g} m/s" in message
+    names = list(result.branches.drop_duplicates("branch").sort_values("branch")["mode"])
+    outcome = dataclasses.replace(result, critical=None, onsets=onset_table([jump], names))
+    assert verdict(outcome).startswith("**No onset resolved, but a root is unstable**")

@@ -227,6 +227,15 @@ def verdict(result) -> str:
     """The answer first, in one sentence of Markdown: the flutter speed, frequency and mode, or up to
     which speed no branch was found to flutter (every branch searched that far)."""
     c = result.critical
+    jumps = result.onsets[result.onsets["kind"] == "unresolved onset"] if len(result.onsets) else result.onsets
+    if len(jumps) and (c is None or jumps["U"].min() < c.U):
+        jump = jumps.loc[jumps["U"].idxmin()]
+        unresolved = (f"at about {jump['U']:.1f} m/s the branch of {mode_name(result, jump['mode'])} passes to an "
+                      "unstable root that it does not continue: no onset is resolved there (see the onsets)")
+        if c is None:
+            return f"**No onset resolved, but a root is unstable**: {unresolved}."
+        return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
+                f"K = {c.K:.4f}), on the branch of {mode_name(result, c.mode)}; below it, {unresolved}.")
     if c is not None:
         return (f"**Flutter at U = {c.U:.2f} m/s**, f = {c.frequency_hz:.4f} Hz (omega = {c.omega:.4f} rad/s, "
                 f"K = {c.K:.4f}), on the branch of {mode_name(result, c.mode)}.")
@@ -249,15 +258,19 @@ def mode_name(result, label) -> str:
 def describe_result(result, max_onsets: int = 6) -> list[str]:
     """Plain lines: the critical state (or the solver's message), the participating modes, the onsets."""
     c = result.critical
-    if c is None:
+    unresolved = len(result.onsets) and (result.onsets["kind"] == "unresolved onset").any()
+    if c is None and not unresolved:
         return [f"no flutter: {result.message}"]
-    lines = [
-        f"critical: U = {c.U:.4f} m/s, omega = {c.omega:.4f} rad/s (f = {c.frequency_hz:.4f} Hz), "
-        f"K = {c.K:.4f}, on the branch of {mode_name(result, c.mode)}",
-        f"  interpolated linearly between the two K around the sign change: U = {c.U_interp:.4f} m/s, "
-        f"omega = {c.omega_interp:.4f} rad/s",
-    ]
-    modes = participating(result)
+    if c is None:
+        lines = [f"no onset resolved: {result.message[:result.message.index('note:')].rstrip().rstrip(';')}"]
+    else:
+        lines = [
+            f"critical: U = {c.U:.4f} m/s, omega = {c.omega:.4f} rad/s (f = {c.frequency_hz:.4f} Hz), "
+            f"K = {c.K:.4f}, on the branch of {mode_name(result, c.mode)}",
+            f"  interpolated linearly between the two K around the sign change: U = {c.U_interp:.4f} m/s, "
+            f"omega = {c.omega_interp:.4f} rad/s",
+        ]
+    modes = participating(result) if c is not None else []
     if len(modes):
         shares = ", ".join(f"{row.mode} {row.label} {row.mass_weighted:.2f}" for row in modes.itertuples())
         lines.append(f"participating modes (modal amplitude in the flutter motion, the largest = 1; "
@@ -265,8 +278,9 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
     onsets = result.onsets
     if len(onsets):
         lines.append("changes of sign of the damping:")
+        width = max(16, int(onsets["kind"].head(max_onsets).str.len().max()))
         for row in onsets.head(max_onsets).itertuples():
-            lines.append(f"  {row.kind:<16} U = {row.U:9.4f} m/s  omega = {row.omega:8.4f} rad/s  K = {row.K:.4f}  "
+            lines.append(f"  {row.kind:<{width}} U = {row.U:9.4f} m/s  omega = {row.omega:8.4f} rad/s  K = {row.K:.4f}  "
                          f"{mode_name(result, row.mode)}")
         if len(onsets) > max_onsets:
             lines.append(f"  ... and {len(onsets) - max_onsets} more, up to U = {onsets['U'].max():.4g} m/s "

@@ -31,6 +31,14 @@ round-off makes none.
 A crossing is an *onset* when the branch becomes unstable as the wind speed
 increases (``d sigma / dU > 0`` across the interval) and a *restabilization*
 otherwise.
+
+A sign change of the tracked samples need not be a zero of one root's damping: where the
+branch passes, between two grid points, from one root to another that it does not continue
+(from ``sigma = -1.30`` at 10.8 rad/s to ``+0.13`` at 12.1 rad/s on a multi-pylon bridge), the
+continued ``sigma(K)`` jumps across zero and the root finder ends on the jump, with ``|sigma|``
+of the order of the jump.  Such a crossing is *unresolved* (kind ``"unresolved onset"`` or
+``"unresolved restabilization"``): it keeps the paper's interpolation, it is never the critical
+state, and the outcome's message says where it is (:func:`.result.summary_message`).
 """
 
 from __future__ import annotations
@@ -56,6 +64,11 @@ NEWTON_K_ITERATIONS = 12
 #: "crossing" where the continued branch jumps between two roots (a tracking discontinuity) has none,
 #: and is left to Brent's method, which ends on the jump as before.
 SIGMA_CONVERGED = 1e-9
+#: A refined crossing whose |sigma| exceeds this fraction of |lambda| is no zero of one root's damping
+#: but a jump of the continued branch between two roots (module docstring): unresolved.  A zero that
+#: Brent's method brackets to K_TOLERANCE leaves |sigma| near |d sigma / dK| K_TOLERANCE, below 1e-9
+#: |lambda| on every model shipped; the jumps seen leave 1e-2.
+SIGMA_RESOLVED = 1e-6
 #: A Newton-continued eigenvector must correlate with the branch's by this much (MAC).
 NEWTON_MAC = 0.9
 #: Halvings of a continuation step before the continuation gives up.
@@ -77,6 +90,12 @@ class Crossing:
     interval: tuple[float, float] = (np.nan, np.nan)
     ends: tuple = ()  # ((lam0, x0), (lam1, x1)) at the interval's ends
     refined: bool = False
+    jump_sigma: float = np.nan  # an unresolved crossing's: sigma where the root finder ended (a jump)
+
+    @property
+    def resolved(self) -> bool:
+        """False for a jump of the tracked branch between two roots (:func:`unresolved`)."""
+        return not self.kind.startswith("unresolved")
 
 
 def sign_changes(sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -247,14 +266,6 @@ def _newton_in_K(crossing, problem, found):
     return None
 
 
-class _Classic:
-    """A problem's matrices without its pencil: :func:`_newton_on_branch` then uses
-    :func:`.eigen.newton_eigenpair` on the sparse matrices."""
-
-    def __init__(self, problem):
-        self.matrices = lambda K: problem_matrices(problem, K)
-
-
 def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
     """Newton's method on sigma(K) of ``crossing.branch`` in its interval (Brent's where it fails),
     by continuation; with a problem without a pencil (the multi-mode one), Brent's method."""
@@ -266,15 +277,9 @@ def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
     class Lost(Exception):
         pass
 
-    # Brent's method continues the pair as before Newton's method on sigma(K) existed (sparse
-    # additions, :func:`.eigen.newton_eigenpair`): where it is needed, sigma(K) has no zero on one
-    # root -- the continued branch jumps between two -- and Brent's method ends on the jump, which
-    # depends on how each trial's Newton lands
-    classic = _Classic(problem)
-
     def branch_sigma(K):
         if K not in found:
-            pair = continue_pair(classic, start, end, K)
+            pair = continue_pair(problem, start, end, K)
             if pair is None:
                 raise Lost
             found[K] = pair
@@ -291,9 +296,23 @@ def refine(crossing: Crossing, problem, B_ref: float) -> Crossing:
         crossing.vector = np.asarray(vec0 if abs(lam0.real) < abs(lam1.real) else vec1, dtype=complex)
         return crossing
     lam_f, vec_f = found[K_f]
+    if abs(lam_f.real) > SIGMA_RESOLVED * abs(lam_f):
+        return unresolved(crossing, float(lam_f.real))
     crossing.K, crossing.omega = float(K_f), float(lam_f.imag)
     crossing.U, crossing.sigma = float(B_ref * lam_f.imag / K_f), float(lam_f.real)
     crossing.vector, crossing.refined = np.asarray(vec_f, dtype=complex), True
+    return crossing
+
+
+def unresolved(crossing: Crossing, sigma_found: float) -> Crossing:
+    """The crossing as a jump of the tracked branch between two roots (module docstring): the
+    paper's interpolation, the kind ``"unresolved ..."``, ``sigma`` NaN (``sigma_found`` is the
+    damping where the root finder ended, |sigma| far above zero, kept in ``jump_sigma``)."""
+    (lam0, vec0), (lam1, vec1) = crossing.ends
+    crossing.kind = f"unresolved {crossing.kind}"
+    crossing.K, crossing.omega, crossing.U = crossing.K_interp, crossing.omega_interp, crossing.U_interp
+    crossing.sigma, crossing.jump_sigma = np.nan, sigma_found
+    crossing.vector = np.asarray(vec0 if abs(lam0.real) < abs(lam1.real) else vec1, dtype=complex)
     return crossing
 
 

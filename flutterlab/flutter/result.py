@@ -315,8 +315,37 @@ def _no_flutter_verdict(where, ranges) -> str:
             f"derivative table that reaches lower K,\n  or an explicit extrapolation)")
 
 
+def _unresolved_note(crossings, critical, named, B_ref) -> str:
+    """Where the tracked damping turns positive by a jump between two roots (no onset is resolved
+    there: :func:`.onset.unresolved`), below the critical speed or with none: the lowest such place."""
+    below = [c for c in crossings if c.kind == "unresolved onset" and (critical is None or c.U < critical.U)]
+    if not below:
+        return ""
+    c = min(below, key=lambda c: c.U)
+    (lam0, _), (lam1, _) = c.ends
+    K0, K1 = c.interval
+    U0, U1 = B_ref * lam0.imag / K0, B_ref * lam1.imag / K1
+    unstable_U = U0 if lam0.real > 0 else U1
+    return (f"note: between U = {min(U0, U1):.4g} and {max(U0, U1):.4g} m/s (K from {K0:.4g} to {K1:.4g}) "
+            f"{named(c.branch)} passes from a stable root to an unstable one that it does not continue "
+            f"(sigma {min(lam0.real, lam1.real):.3g} to {max(lam0.real, lam1.real):.3g} 1/s): no onset is "
+            f"resolved there, but a root is unstable at {unstable_U:.4g} m/s (a finer K grid about it, "
+            f"--K KMIN,KMAX,N, may resolve it)")
+
+
 def summary_message(critical, crossings, tracked, B_ref, K_searched, names=None) -> str:
-    """A plain statement of the outcome, with the range searched (per branch when nothing flutters)."""
+    """A plain statement of the outcome, with the range searched (per branch when nothing flutters),
+    and where an unresolved crossing (a jump between two roots) lies below it."""
+    message = _summary(critical, crossings, tracked, B_ref, K_searched, names)
+    named = (lambda b: f"the branch of {names[b]}") if names is not None else (lambda b: f"branch {b}")  # noqa: E731
+    note = _unresolved_note(crossings, critical, named, B_ref)
+    if not note:
+        return message
+    # on a line of its own (describe_result prints what follows "note:" again below the onsets)
+    return f"{message};\n  {note}" if "note:" not in message else f"{message};\n  {note[len('note: '):]}"
+
+
+def _summary(critical, crossings, tracked, B_ref, K_searched, names=None) -> str:
     U = B_ref * tracked.omega / tracked.K[:, None]
     finite = U[np.isfinite(U) & (U > 0)]
     U_lo, U_hi = (finite.min(), finite.max()) if finite.size else (np.nan, np.nan)
