@@ -360,12 +360,13 @@ def test_the_three_span_direct_onset_is_its_30_mode_analysis_at_reduced_damping(
     assert d.U < 50.0
 
 
-@pytest.mark.parametrize("n_K", [1, 7, 8, 9, 41, 44])
+@pytest.mark.parametrize("n_K", [1, 2, 3, 7, 8, 9, 41, 44])
 def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
     """The blocks (the tasks of a cluster, the same serially) cover the grid in order, hold at most
     BLOCK_K each, are as few as that allows, and differ in size by one K at most: no round of a
-    cluster waits for one worker's full block while the others solve a block of one K."""
-    from flutterlab.flutter.direct import BLOCK_K, CONTINUATION_BLOCK_K, direct_problem
+    cluster waits for one worker's full block while the others solve a block of one K.  A re-solve
+    of 3 K is two blocks (above PROJECTED_DOF), so that two workers share it."""
+    from flutterlab.flutter.direct import BLOCK_K, CONTINUATION_BLOCK_K, MIN_BLOCKS, direct_problem
 
     problem, _ = direct_problem(model, solver="sparse", n_branches=2)
     K = np.geomspace(0.1, 2.0, n_K)
@@ -374,7 +375,8 @@ def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
         blocks = problem.blocks(K)
         np.testing.assert_array_equal(np.concatenate(blocks), K)
         sizes = [len(b) for b in blocks]
-        assert max(sizes) <= size and len(blocks) == -(-n_K // size)
+        fewest = -(-n_K // size) if continuing else max(-(-n_K // size), min(n_K, MIN_BLOCKS))
+        assert max(sizes) <= size and len(blocks) == fewest
         assert max(sizes) - min(sizes) <= 1
 
 
