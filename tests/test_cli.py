@@ -66,6 +66,23 @@ def test_flutter_options_reach_the_analysis(capsys):
     assert "overrides 1.22" in out and "overrides 0.003" in out
 
 
+def test_use_takes_the_mode_numbers_check_prints(capsys):
+    """One numbering: `check` numbers the modes from 1, and `--use 3,9` are its modes 3 and 9 (on
+    main, 0-based indices: modes 4 and 10, silently)."""
+    status, listing, _ = run(["check", MODES], capsys)
+    assert status == 0
+    labels = list(Modes.from_json(MODES, FlutterDerivatives.from_csv(BB3)).labels)
+    numbers = [labels.index("V-S-1") + 1, labels.index("T-S-1") + 1]
+    for number in numbers:
+        assert re.search(rf"^\s*{number}\s+{labels[number - 1]}\s", listing, re.M)
+    by_number = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--use", ",".join(map(str, numbers))], capsys)
+    by_label = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--use", "V-S-1,T-S-1"], capsys)
+    assert by_number[0] == by_label[0] == 0
+    assert printed_U(by_number[1]) == printed_U(by_label[1])
+    status, _, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--use", "0,1"], capsys)
+    assert status != 0 and "numbered from 1" in err and "Traceback" not in err
+
+
 def test_flutter_on_a_model_runs_the_direct_analysis(capsys):
     status, out, err = run(["flutter", "--model", AIRFOIL], capsys)
     assert status == 0, err

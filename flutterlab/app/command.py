@@ -50,7 +50,8 @@ def _structure_arguments(parser):
                         help="flutter-derivative table (needed with --modes and --section; "
                              "with --model it replaces the derivatives every deck names)")
     parser.add_argument("--use", metavar="LABELS",
-                        help="modes to combine, comma-separated labels or 0-based indices (default: all)")
+                        help="modes to combine: comma-separated labels, or their numbers from 1 as "
+                             "`flutterlab check` prints them (default: all)")
     parser.add_argument("--rho", type=float, metavar="KG_M3",
                         help=f"air density (default: the file's 'rho', else {AIR_DENSITY:g})")
     parser.add_argument("--damping", metavar="RATIO",
@@ -98,7 +99,8 @@ def _buffeting_arguments(parser):
     parser.add_argument("--subdivisions", type=int, default=SUBDIVISIONS, metavar="N",
                         help=f"sub-intervals between deck nodes on which the load's coherence is integrated "
                              f"(default {SUBDIVISIONS}; 1: at the nodes only)")
-    parser.add_argument("--use", metavar="LABELS", help="modes to combine (default: all)")
+    parser.add_argument("--use", metavar="LABELS", help="modes to combine: labels, or their numbers from 1 "
+                                                        "(default: all)")
     parser.add_argument("--rho", type=float, metavar="KG_M3",
                         help=f"air density (default: the file's 'rho', else {AIR_DENSITY:g})")
     parser.add_argument("--damping", metavar="RATIO",

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validate
-from ..errors import AnalysisInputError, WindDataError
+from ..errors import AnalysisInputError, ModeSelectionError, WindDataError
 from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, SUBDIVISIONS
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
@@ -55,13 +55,24 @@ class Inputs:
 
 
 def parse_use(text):
-    """``"V-S-1,T-S-1"`` or ``"0,1,2"`` (labels or 0-based indices) -> list; empty or None -> None (all)."""
+    """``"V-S-1,T-S-1"`` or ``"1,2,3"`` (labels, or mode numbers from 1 as ``flutterlab check`` and the
+    console print them) -> a selection for :meth:`flutterlab.modes.Modes.select` (labels, or 0-based
+    indices: Python's); empty or None -> None (all).  A list is the Python API's, passed on as it is."""
     if text is None or (isinstance(text, str) and not text.strip()):
         return None
     if not isinstance(text, str):
         return list(text)
     items = [item.strip() for item in text.split(",") if item.strip()]
-    return [int(item) if item.lstrip("-").isdigit() else item for item in items]
+    selection = []
+    for item in items:
+        if not item.lstrip("-").isdigit():
+            selection.append(item)
+        elif int(item) < 1:
+            raise ModeSelectionError(f"mode selection {text!r}: {item} is no mode number; modes are numbered "
+                                     "from 1, as `flutterlab check` prints them (or give their labels)")
+        else:
+            selection.append(int(item) - 1)
+    return selection
 
 
 def parse_damping(text):
