@@ -206,6 +206,11 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     assert "In-wind response" in html and "p-k: flutter at" in html   # the p-k diagram ran
     # one numbering (issue 23): a branch is named by its mode, never by its 0-based index
     assert f"on the branch of {expected.mode}" in html and "on branch" not in html and "(branch " not in html
+    # ... and the onsets' table gives each its mode's number from 1 and its label, as the console does
+    onsets = html[html.index("Every change of sign"):html.index("Flutter derivatives")]
+    number = list(Modes.section_from_json(SECTION, FlutterDerivatives.from_csv(STOREBAELT)).labels).index(
+        expected.mode) + 1
+    assert re.search(rf">{number}</td>\s*<td[^>]*>{expected.mode}</td>", onsets), onsets[:2000]
     assert (tmp_path / "tables" / "branches.csv").exists()
     # the buffeting section: the library's RMS at the same inputs, as the page prints them (4 digits), the
     # flutter onset beside them and the design summary's margin

@@ -340,9 +340,13 @@ def in_wind_summary(table, result=None):
 
 
 def onsets_table(result):
-    """The onsets as the report shows them: each on the branch of its mode (the ``mode`` label), without the
-    branches' internal 0-based index, and the units in the headers (:data:`CSV_UNITS`)."""
-    return result.onsets.drop(columns="branch", errors="ignore").rename(columns=CSV_UNITS)
+    """The onsets as the report shows them: each on the branch of its mode, by the mode's number from 1
+    (``mode``, as the console and ``check`` number it) and its ``label``, without the branches' internal
+    0-based index, and the units in the headers (:data:`CSV_UNITS`)."""
+    numbers = result.mode_numbers
+    table = result.onsets.drop(columns="branch", errors="ignore").rename(columns={"mode": "label"})
+    table.insert(0, "mode", [numbers.get(label, "") for label in table["label"]])
+    return table.rename(columns=CSV_UNITS)
 
 
 def write_outputs(result, directory) -> list[Path]:
