@@ -65,16 +65,17 @@ def small_direct_problem():
     return problem
 
 
-@pytest.mark.parametrize("progress, terminal, chunk, shown", [
-    (True, True, 1, True),  # a sweep on a terminal: the bar
-    (True, False, 1, False),  # stderr redirected to a file or a pipe (a log, CI): no bar
-    (False, True, 1, False),  # progress=False (the command's --quiet): no bar
-    (True, True, None, False),  # one block: nothing to show progress over
+@pytest.mark.parametrize("progress, terminal, chunk, K", [
+    (True, True, 1, [0.2, 0.5, 1.0]),  # a sweep on a terminal: the bar
+    (True, False, 1, [0.2, 0.5, 1.0]),  # stderr redirected to a file or a pipe (a log, CI): no bar
+    (False, True, 1, [0.2, 0.5, 1.0]),  # progress=False (the command's --quiet): no bar
+    (True, True, None, [0.5]),  # one block: nothing to show progress over
 ])
 def test_direct_sweep_shows_a_progress_bar_only_over_several_blocks_on_a_terminal(
-        small_direct_problem, monkeypatch, progress, terminal, chunk, shown):
+        small_direct_problem, monkeypatch, progress, terminal, chunk, K):
     problem = small_direct_problem
-    K = np.array([0.2, 0.5, 1.0])
+    K = np.array(K)
+    shown = progress and terminal and len(problem.blocks(K) if chunk is None else K) > 1
     quiet = sweep(problem, K, chunk=chunk)
     stderr = _Terminal() if terminal else io.StringIO()
     monkeypatch.setattr(sys, "stderr", stderr)
@@ -84,7 +85,7 @@ def test_direct_sweep_shows_a_progress_bar_only_over_several_blocks_on_a_termina
     bar = f"direct, {problem.n} DOFs"
     assert (bar in stderr.getvalue()) is shown
     if shown:
-        assert "0/3" in stderr.getvalue()  # tqdm's first render: no K of 3 solved yet
+        assert f"0/{len(K)}" in stderr.getvalue()  # tqdm's first render: no K solved yet
     else:
         assert stderr.getvalue() == ""
     # the bar only reports: the roots are those of the quiet sweep

@@ -72,7 +72,7 @@ BLOCK_K = 4
 #: Below PROJECTED_DOF (:mod:`.continuation`) a block's first K costs an Arnoldi search (about 0.08 s
 #: at 244 DOFs), each further one Newton steps (about 0.03 s): longer blocks, fewer searches.
 CONTINUATION_BLOCK_K = 16
-#: A sweep of several K is cut into at least this many blocks (above PROJECTED_DOF): the re-solves
+#: A sweep of several K is cut into at least this many blocks (but by the continuation strategy): the re-solves
 #: of the default grid (3 K in one interval) were one block, which one worker solved while the other
 #: waited (3.4 s of the 7,834-DOF sweep's 35.6 s on two workers).  One more cold start serially.
 MIN_BLOCKS = 2
@@ -178,7 +178,7 @@ class DirectProblem:
         the same serially: as few blocks of consecutive K as hold at most BLOCK_K each (fewer when
         memory limits the dense stack; CONTINUATION_BLOCK_K below PROJECTED_DOF, where the
         continuation strategy solves each block's first K by Arnoldi), their sizes differing by one
-        at most, and (but below PROJECTED_DOF) at least MIN_BLOCKS of them.
+        at most, and (but in the continuation strategy) at least MIN_BLOCKS of them.
 
         Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
         the sweep waits for the last: with blocks of 8, the 41 K of the default grid as 8, 8, 8, 8, 8
