@@ -151,8 +151,10 @@ class ArnoldiStrategy:
         root (two identical towers' torsion modes, with no wind force to part them) the search
         finds one, and the assignment gives the second branch whatever root is left, a mirror
         root ``-i omega`` or the next mode's, with a shape orthogonal to its own (MAC 0).  Such
-        a branch gets a search of its own, from its predicted shape, and the branches that share
-        one root get the eigenspace's vectors nearest their predicted shapes."""
+        a branch gets a search of its own, from its predicted shape.  Its root is taken when no
+        other branch has it, or when it is a double root whose vectors there are independent:
+        then the branches on it get the eigenspace's vectors nearest their predicted shapes.
+        Otherwise (a poor prediction, not a missed root) the assignment's choice stands."""
         unit = shapes_p / np.linalg.norm(shapes_p, axis=0)
         correlation = np.abs(np.einsum("ib,ib->b", unit.conj(), X)) ** 2
         missed = np.flatnonzero(correlation < MISSED_MAC)
@@ -164,17 +166,18 @@ class ArnoldiStrategy:
                                np.concatenate([shapes_p[:, b], lam_p[b] * shapes_p[:, b]]))
             mac = mac_matrix(unit[:, b:b + 1], own.X)
             c = int(np.argmin(assignment_cost(mac, lam_p[b:b + 1], lam_p[b:b + 1], own.lam)[0]))
-            lam[b], X[:, b] = own.lam[c], own.X[:, c]
-        for b in missed:
-            shared = np.flatnonzero(np.abs(lam - lam[b]) <= DUPLICATE * max(abs(lam[b]), 1.0))
-            if shared.size < 2:
+            others = np.delete(np.arange(len(lam)), b)
+            shared = others[np.abs(lam[others] - own.lam[c]) <= DUPLICATE * max(abs(own.lam[c]), 1.0)]
+            if not shared.size:
+                lam[b], X[:, b] = own.lam[c], own.X[:, c]
                 continue
-            basis, r = np.linalg.qr(X[:, shared])
+            members = np.append(shared, b)
+            basis, r = np.linalg.qr(np.column_stack([X[:, shared], own.X[:, c]]))
             if np.abs(np.diag(r)).min() < DEPENDENT * np.abs(np.diag(r)).max():
-                raise SolverError(f"sparse solve at K = {K:.6g}: {shared.size} branches share the root "
-                                  f"{lam[b]:.6g}, whose eigenvectors were not all found")
-            projected = basis @ (basis.conj().T @ unit[:, shared])
-            X[:, shared] = projected / np.linalg.norm(projected, axis=0)
+                continue  # the root another branch has, with its vector: nothing was missed there
+            lam[b] = own.lam[c]
+            projected = basis @ (basis.conj().T @ unit[:, members])
+            X[:, members] = projected / np.linalg.norm(projected, axis=0)
         return lam, X
 
     def _roots_within(self, lam_p, centre, radius) -> int:
