@@ -360,15 +360,17 @@ def test_the_three_span_direct_onset_is_its_30_mode_analysis_at_reduced_damping(
     assert d.U < 50.0
 
 
-@pytest.mark.parametrize("n_K", [1, 7, 8, 9, 16, 17, 41, 44, 48, 49, 100])
+@pytest.mark.parametrize("n_K", [1, 2, 3, 7, 8, 9, 16, 17, 41, 44, 48, 49, 100])
 def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
     """The blocks (the tasks of a cluster, the same serially) cover the grid in order, hold at most
     BLOCK_K each, are as few as that allows, and differ in size by one K at most: no round of a
-    cluster waits for one worker's full block while the others solve a block of one K.  Below
-    PROJECTED_DOF (continuing) at most CONTINUATION_BLOCK_K each, as few as that allows but two from
+    cluster waits for one worker's full block while the others solve a block of one K.  A re-solve
+    of 3 K is two blocks (above PROJECTED_DOF), so that two workers share it.  Below PROJECTED_DOF
+    (continuing) at most CONTINUATION_BLOCK_K each, as few as that allows but two from
     CONTINUATION_SPLIT_K + 1 K (a pool of two workers gets one each), and never more than 16 K per
     block made (each block's first K is an Arnoldi search)."""
-    from flutterlab.flutter.direct import BLOCK_K, CONTINUATION_BLOCK_K, CONTINUATION_SPLIT_K, direct_problem
+    from flutterlab.flutter.direct import (BLOCK_K, CONTINUATION_BLOCK_K, CONTINUATION_SPLIT_K, MIN_BLOCKS,
+                                           direct_problem)
 
     problem, _ = direct_problem(model, solver="sparse", n_branches=2)
     K = np.geomspace(0.1, 2.0, n_K)
@@ -381,5 +383,29 @@ def test_the_sweep_is_cut_into_even_blocks_of_at_most_block_k(model, n_K):
         if continuing:
             fewest = max(fewest, 2 if n_K > CONTINUATION_SPLIT_K else 1)
             assert len(blocks) <= -(-n_K // 16) and (len(blocks) >= 2) == (n_K > 16)
+        else:
+            fewest = max(fewest, min(n_K, MIN_BLOCKS))
         assert max(sizes) <= size and len(blocks) == fewest
         assert max(sizes) - min(sizes) <= 1
+
+
+@pytest.mark.filterwarnings("ignore:air density")
+@pytest.mark.filterwarnings("ignore:direct. mass ratio")
+@pytest.mark.filterwarnings("ignore:direct. inertia ratio")
+def test_a_double_natural_frequency_keeps_both_its_branches():
+    """The three-span bridge has two pairs of modes of one frequency each (T-S-2 and T-A-2,
+    T-S-5 and T-A-4, 1e-12 apart).  In thin air nothing parts them, and the Arnoldi search, from
+    one start vector, found one root of each pair: the other branch took the mirror root
+    -2.44i of V-S-1 and a root of 20.9 rad/s.  Reference: the dense solver (every root of the
+    companion problem); a missed root is off by its whole size, the dense roots are accurate to
+    about 5e-9 here."""
+    model = read_model(MODEL.parent / "three_span_cable_stayed.json")
+    omega = modal(model, 30).omega
+    assert np.min(np.diff(np.sort(omega)) / omega[1:]) < 1e-9  # the double frequencies
+    K = np.geomspace(1.0, 1.2, 3)
+    results = [direct(model, rho=1e-3, damping=0.005, K=K, solver=solver) for solver in ("dense", "sparse")]
+    roots = [r.branches.sort_values(["K", "omega"]) for r in results]
+    assert (roots[1]["omega"] > 0).all()
+    np.testing.assert_allclose(roots[1]["omega"], roots[0]["omega"], rtol=1e-7)
+    np.testing.assert_allclose(roots[1]["sigma"], roots[0]["sigma"], rtol=1e-7, atol=1e-7 * omega.max())
+    assert roots[1]["mode"].tolist() == roots[0]["mode"].tolist()

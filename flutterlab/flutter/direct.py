@@ -78,6 +78,10 @@ CONTINUATION_BLOCK_K = 24
 #: once more; every grid is cut into no more blocks than by 16 K per block, and into two or more
 #: wherever that cut made two or more).
 CONTINUATION_SPLIT_K = 16
+#: A sweep of several K is cut into at least this many blocks (but by the continuation strategy): the re-solves
+#: of the default grid (3 K in one interval) were one block, which one worker solved while the other
+#: waited (3.4 s of the 7,834-DOF sweep's 35.6 s on two workers).  One more cold start serially.
+MIN_BLOCKS = 2
 
 
 def rayleigh_coefficients(pairs) -> tuple[float, float]:
@@ -178,10 +182,10 @@ class DirectProblem:
     def blocks(self, K) -> list:
         """The K of a sweep cut into the blocks :meth:`solve_block` solves, each a task on a cluster,
         the same serially: as few blocks of consecutive K as hold at most BLOCK_K each (fewer when
-        memory limits the dense stack), their sizes differing by one at most.  Below PROJECTED_DOF,
-        where the continuation strategy solves each block's first K by Arnoldi, at most
-        CONTINUATION_BLOCK_K each, and two at least for more than CONTINUATION_SPLIT_K K (a pool of
-        two workers then solves two blocks side by side).
+        memory limits the dense stack), their sizes differing by one at most, and at least MIN_BLOCKS
+        of them.  Below PROJECTED_DOF, where the continuation strategy solves each block's first K by
+        Arnoldi, at most CONTINUATION_BLOCK_K each, and two at least only for more than
+        CONTINUATION_SPLIT_K K (a pool of two workers then solves two blocks side by side).
 
         Even sizes, because the blocks of a sweep are solved side by side on a cluster's workers and
         the sweep waits for the last: with blocks of 8, the 41 K of the default grid as 8, 8, 8, 8, 8
@@ -194,7 +198,7 @@ class DirectProblem:
         if self.continuing:
             count = max(-(-len(K) // CONTINUATION_BLOCK_K), 2 if len(K) > CONTINUATION_SPLIT_K else 1)
         else:
-            count = -(-len(K) // min(self.chunk, BLOCK_K))
+            count = max(-(-len(K) // min(self.chunk, BLOCK_K)), min(len(K), MIN_BLOCKS))
         return list(np.array_split(K, count))
 
     def solve_block(self, K) -> tuple[Eigen, dict]:
