@@ -96,13 +96,17 @@ def test_the_basis_grows_only_by_independent_directions():
     model = cantilever(8)  # 48 DOFs: the 40 natural modes and 8 more span everything
     problem = direct_problem(model, damping=0.005, solver="sparse")[0]
     mats, norms = problem.pencil.coefficients(0.7)
-    projection = projected.Projection(mats, norms, problem.projected.basis, (mats[0] @ problem.projected.basis,) + problem.projected.basis_products)
+    projection = projected.Projection(mats, norms, problem.projected.basis, (mats[0] @ problem.projected.basis,) + problem.projected.basis_products,
+                                      problem.projected._hermitian)
     rng = np.random.default_rng(1)
     assert projection.expand(problem.projected.basis[:, :5]) == 0  # already in the basis
     added = projection.expand(rng.standard_normal((problem.n, 20)))
     assert added == problem.n - problem.projected.basis.shape[1] == projection.size - 40
     np.testing.assert_allclose(projection.V.conj().T @ projection.V, np.eye(problem.n), atol=1e-12)
     assert projection.expand(rng.standard_normal((problem.n, 3))) == 0
-    # the kept products are the matrices times the basis
-    for matrix, product in zip(mats, projection.products):
-        np.testing.assert_allclose(product, matrix @ projection.V, atol=1e-9 * abs(product).max())
+    # the kept reduced matrices are the projections of the matrices on the basis (Mt, not
+    # Hermitian, has its left block from Mt^H, the Hermitian C and K_s theirs from the top block)
+    V = projection.V
+    for matrix, reduced in zip(mats, projection.reduced):
+        reference = V.conj().T @ (matrix @ V)
+        np.testing.assert_allclose(reduced, reference, atol=1e-12 * abs(reference).max())

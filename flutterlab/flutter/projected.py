@@ -51,6 +51,7 @@ not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Ar
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,7 +60,7 @@ from ..errors import ModelError
 from .eigen import companion_roots
 from .matching import select_continuing
 from .roots import band_shift, branch_groups, checked_roots
-from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize
+from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize, times as _times
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
 #: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
@@ -83,6 +84,9 @@ SHARED = 1e-2
 #: moved by 1e-8 after one such expansion and then diverged, on some BLAS kernels and not on
 #: others: the fallbacks to Arnoldi of issue 19.)
 DEPENDENT = float(np.sqrt(np.finfo(float).eps))
+#: A direction of which orthogonalization left less than this fraction is orthogonalized a third
+#: time (see :meth:`Projection.expand`).
+THIRD_PASS = float(os.environ.get("PERK_THIRD", "1e-3"))
 
 
 def _adjoint_times(V, W):
@@ -95,22 +99,24 @@ class Projection:
 
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
-    ``(Mt V, C V, K_s V)``; ``hermitian`` says which of the three are.  The products are kept
-    (n x p each, in buffers that grow by half when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
-    by q columns costs three sparse products with an n x q block and the new rows and columns
-    of the three reduced matrices.
+    ``(Mt V, C V, K_s V)`` on it (for the first reduced matrices only); ``hermitian`` says which of
+    the three are.  Only V is kept (n x p, in a buffer that grows by half when full), not the
+    products A V: a Ritz pair's residual ``T(lambda) V y`` is three sparse products with the
+    n x k block ``x = V y`` (about a tenth of the dense ``(A V) y`` at p = 100 and 10 nonzeros a row:
+    the multi-pylon bridges' stiffness has about that), and an expansion by q columns costs three sparse products with an
+    n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new rows
+    and columns of the three reduced matrices.
     """
 
     def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
-        self._size, self._last = p, None
+        self._size, self._last, self._adjoints = p, None, {}
         # room for what the expansions of one K add (``capacity`` columns in all, when the caller
         # knows): a buffer that grows is copied, and the old and new ones are held at once
-        self._buffers = [np.empty((n, max(capacity or 2 * p, p)), dtype=complex) for _ in range(4)]
-        for buffer, values in zip(self._buffers, (basis,) + tuple(products)):
-            buffer[:, :p] = values
-        self.reduced = [_adjoint_times(self.V, product) for product in self.products]
+        self._buffer = np.empty((n, max(capacity or 2 * p, p)), dtype=complex)
+        self._buffer[:, :p] = basis
+        self.reduced = [_adjoint_times(self.V, product) for product in products]
 
     @property
     def size(self) -> int:
@@ -118,23 +124,23 @@ class Projection:
 
     @property
     def V(self):
-        return self._buffers[0][:, : self._size]
+        return self._buffer[:, : self._size]
 
-    @property
-    def products(self):
-        return [buffer[:, : self._size] for buffer in self._buffers[1:]]
-
-    def _append(self, blocks):
-        n, capacity = self._buffers[0].shape
-        p, q = self._size, blocks[0].shape[1]
+    def _append(self, block):
+        n, capacity = self._buffer.shape
+        p, q = self._size, block.shape[1]
         if p + q > capacity:
-            grown = max(p + q, capacity + capacity // 2)
-            for i, buffer in enumerate(self._buffers):
-                self._buffers[i] = np.empty((n, grown), dtype=complex)
-                self._buffers[i][:, :p] = buffer[:, :p]
-        for buffer, block in zip(self._buffers, blocks):
-            buffer[:, p:p + q] = block
+            grown = np.empty((n, max(p + q, capacity + capacity // 2)), dtype=complex)
+            grown[:, :p] = self._buffer[:, :p]
+            self._buffer = grown
+        self._buffer[:, p:p + q] = block
         self._size = p + q
+
+    def _adjoint(self, i):
+        """``mats[i]^H`` (csr), formed once: the left block of a non-Hermitian reduced matrix."""
+        if i not in self._adjoints:
+            self._adjoints[i] = self.mats[i].conj().T.tocsr()
+        return self._adjoints[i]
 
     def expand(self, W) -> int:
         """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
@@ -159,23 +165,27 @@ class Projection:
         if not keep.any():
             return 0
         W = W[:, keep] / left[keep]
-        # the remainders are orthogonal to V relative to the directions' norm, i.e. to eps / left
-        # of their own: once more
-        W -= self.V @ _adjoint_times(self.V, W)
+        # after two passes a remainder is orthogonal to V to about eps of its own norm when the
+        # first pass left much more than round-off of it (Giraud, Langou and Rozloznik, 2005,
+        # "twice is enough"); once more for the directions that had little left
+        small = left[keep] < THIRD_PASS
+        if small.any():
+            W[:, small] -= self.V @ _adjoint_times(self.V, W[:, small])
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
         if Q.shape[1] == 0:
             return 0
-        new = [m @ Q for m in self.mats]
-        for i in range(3):
-            top = _adjoint_times(self.V, new[i])
+        Q = np.ascontiguousarray(Q)
+        for i, matrix in enumerate(self.mats):
+            new = _times(matrix, Q)
+            top = _adjoint_times(self.V, new)
             # a Hermitian matrix (C and K_s are real symmetric; Mt = M + A_ae is not) saves a
-            # product: Q^H C V = (V^H C Q)^H
-            left = top.conj().T if self.hermitian[i] else _adjoint_times(Q, self.products[i])
-            corner = _adjoint_times(Q, new[i])
+            # product: Q^H C V = (V^H C Q)^H; else Q^H Mt V = (Mt^H Q)^H V
+            left = top.conj().T if self.hermitian[i] else _adjoint_times(_times(self._adjoint(i), Q), self.V)
+            corner = _adjoint_times(Q, new)
             self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
-        self._append([Q] + new)
+        self._append(Q)
         return Q.shape[1]
 
     def roots(self):
@@ -188,19 +198,21 @@ class Projection:
     def derivatives(self, lam, y):
         """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
         (from the products :meth:`residuals` formed for the same pairs, when it did)."""
-        mtv, cv, _ = self.products
         if self._last is not None and self._last[0] is lam and self._last[1] is y:
-            my, cy = self._last[2:]
+            mx, cx = self._last[2:]
         else:
-            my, cy = mtv @ y, cv @ y
-        return my * (2 * lam) + cy
+            X = self.V @ y
+            mx, cx = self.mats[0] @ X, _times(self.mats[1], X)
+        return mx * (2 * lam) + cx
 
     def residuals(self, lam, y):
-        """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
-        mtv, cv, kv = self.products
-        my, cy = mtv @ y, cv @ y
-        self._last = (lam, y, my, cy)
-        return self.V @ y, my * lam**2 + cy * lam + kv @ y
+        """``(X, R)``: the Ritz vectors ``X = V y`` and their residuals ``T(lambda) X`` (n, k), by
+        sparse products with X."""
+        mt, c, ks = self.mats
+        X = self.V @ y
+        mx, cx = mt @ X, _times(c, X)
+        self._last = (lam, y, mx, cx)
+        return X, mx * lam**2 + cx * lam + _times(ks, X)
 
 
 class ShiftedSolves:
@@ -296,7 +308,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            settled, estimate, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
@@ -336,9 +348,12 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
 
 
 def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
-    """Which of the ``unsure`` roots have converged by :func:`.sparse.error_estimate` on the corrected
-    vector ``x - T(s_g)^{-1} r`` (below PROJECTED_STEP relative), with the groups' kept LUs."""
-    settled = np.zeros(lam.size, dtype=bool)
+    """``(settled, estimate, corrections)`` for the ``unsure`` roots: :func:`.sparse.error_estimate`
+    on the corrected vector ``x - T(s_g)^{-1} r`` (relative to |lambda|; inf for the others), with
+    the groups' kept LUs, whether it is below PROJECTED_STEP, and the corrections
+    ``T(s_g)^{-1} r`` by root (a residual inverse iteration's direction, for the next expansion)."""
+    estimate = np.full(lam.size, np.inf)
+    corrections = {}
     for g, members in enumerate(groups):
         chosen = members[unsure[members]]
         if chosen.size == 0:
@@ -346,9 +361,9 @@ def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
         solved = solves(shifts[g], R[:, chosen], keep=True)
         if solved is None:
             continue
-        estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
-        settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
-    return settled
+        estimate[chosen] = error_estimate(mats, lam[chosen], X[:, chosen] - solved) / np.abs(lam[chosen])
+        corrections.update(zip(chosen.tolist(), solved.T))
+    return estimate < PROJECTED_STEP, estimate, corrections
 
 
 def _clusters(lam, indices):
