@@ -92,21 +92,48 @@ def test_the_flutter_onset_of_a_degenerate_deck_is_the_dense_one():
     assert sparse.critical.omega == pytest.approx(dense.omega, rel=1e-8)
 
 
-def test_the_basis_grows_only_by_independent_directions():
+@pytest.mark.parametrize("hermitian", [False, True], ids=["general", "hermitian C and K_s"])
+def test_the_basis_grows_only_by_independent_directions(hermitian):
     model = cantilever(8)  # 48 DOFs: the 40 natural modes and 8 more span everything
     problem = direct_problem(model, damping=0.005, solver="sparse")[0]
     mats, norms = problem.pencil.coefficients(0.7)
-    projection = projected.Projection(mats, norms, problem.projected.basis, (mats[0] @ problem.projected.basis,) + problem.projected.basis_products,
-                                      problem.projected._hermitian)
+    basis = problem.projected.basis
+    projection = projected.Projection(mats, norms, basis, [m @ basis for m in mats],
+                                      (False, hermitian, hermitian))
     rng = np.random.default_rng(1)
-    assert projection.expand(problem.projected.basis[:, :5]) == 0  # already in the basis
+    assert projection.expand(basis[:, :5]) == 0  # already in the basis
     added = projection.expand(rng.standard_normal((problem.n, 20)))
-    assert added == problem.n - problem.projected.basis.shape[1] == projection.size - 40
+    assert added == problem.n - basis.shape[1] == projection.size - 40
     np.testing.assert_allclose(projection.V.conj().T @ projection.V, np.eye(problem.n), atol=1e-12)
     assert projection.expand(rng.standard_normal((problem.n, 3))) == 0
-    # the kept reduced matrices are the projections of the matrices on the basis (Mt, not
-    # Hermitian, has its left block from Mt^H, the Hermitian C and K_s theirs from the top block)
+    # the kept reduced matrices are the projections of the matrices on the basis (a Hermitian
+    # one's left block is its top block's adjoint, a general one's is formed from A^H)
     V = projection.V
     for matrix, reduced in zip(mats, projection.reduced):
         reference = V.conj().T @ (matrix @ V)
         np.testing.assert_allclose(reduced, reference, atol=1e-12 * abs(reference).max())
+
+
+def test_the_starting_reduced_matrices_are_the_projections_at_each_K():
+    """B^T (M + A_ae(K)) B from the aerodynamic bases' projections, formed once, is the projection
+    of the assembled M + A_ae(K); C and K_s likewise."""
+    problem = direct_problem(cantilever(8), damping=0.005, solver="sparse")[0]
+    basis = problem.projected.basis
+    mass, damping, stiffness, aero = problem.pencil.projected(basis)
+    for K in (0.2, 0.7, 3.0):
+        mats, _ = problem.pencil.coefficients(K)
+        for reduced, matrix in zip((mass + np.tensordot(problem.pencil.aero_weights(K), aero, axes=1),
+                                    damping, stiffness), mats):
+            reference = basis.T @ (matrix @ basis)
+            np.testing.assert_allclose(reduced, reference, rtol=0, atol=1e-13 * abs(reference).max())
+
+
+def test_a_real_sparse_matrix_times_a_complex_block_is_scipys_product_bit_for_bit():
+    from flutterlab.flutter.sparse import times
+
+    problem = direct_problem(cantilever(8), damping=0.005, solver="sparse")[0]
+    rng = np.random.default_rng(2)
+    X = rng.standard_normal((problem.n, 7)) + 1j * rng.standard_normal((problem.n, 7))
+    for matrix in problem.pencil.coefficients(0.7)[0]:  # Mt complex, C and K_s real
+        for stored in (matrix.tocsc(), matrix.tocsr()):
+            assert np.array_equal(times(stored, X), stored @ X)

@@ -99,8 +99,8 @@ class Projection:
 
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
-    ``(Mt V, C V, K_s V)`` on it (for the first reduced matrices only); ``hermitian`` says which of
-    the three are.  Only V is kept (n x p, in a buffer that grows by half when full), not the
+    ``(Mt V, C V, K_s V)`` on it, or ``reduced`` the three ``V^H A V`` (for the first reduced
+    matrices only); ``hermitian`` says which of the three are.  Only V is kept (n x p, in a buffer that grows by half when full), not the
     products A V: a Ritz pair's residual ``T(lambda) V y`` is three sparse products with the
     n x k block ``x = V y`` (about a tenth of the dense ``(A V) y`` at p = 100 and 10 nonzeros a row:
     the multi-pylon bridges' stiffness has about that), and an expansion by q columns costs three sparse products with an
@@ -108,7 +108,7 @@ class Projection:
     and columns of the three reduced matrices.
     """
 
-    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None):
+    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None, reduced=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
         self._size, self._last, self._adjoints = p, None, {}
@@ -116,7 +116,9 @@ class Projection:
         # knows): a buffer that grows is copied, and the old and new ones are held at once
         self._buffer = np.empty((n, max(capacity or 2 * p, p)), dtype=complex)
         self._buffer[:, :p] = basis
-        self.reduced = [_adjoint_times(self.V, product) for product in products]
+        # ``reduced``: the three ``V^H A V`` when the caller has them (products is then not used)
+        self.reduced = [np.asarray(r, dtype=complex) for r in reduced] if reduced is not None else \
+            [_adjoint_times(self.V, product) for product in products]
 
     @property
     def size(self) -> int:
@@ -409,7 +411,9 @@ class ProjectedStrategy:
     def __init__(self, pencil, damping, stiffness, basis, followed, vector_dtype=complex):
         self.pencil, self.vector_dtype = pencil, vector_dtype
         self.basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
-        self.basis_products = (damping @ self.basis, stiffness @ self.basis)
+        # B^T M B, B^T C B, B^T K_s B and the aerodynamic bases' B^T A_i B, once: the starting
+        # reduced matrices of every K without a product with the n x p0 basis
+        self._basis_reduced = pencil.projected(self.basis)
         self._followed_coordinates = self.basis.T @ followed
         self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, stiffness))
 
@@ -426,8 +430,9 @@ class ProjectedStrategy:
         n_b = len(lam_p)
         # the modes, the warm start and three expansions of every root: enough for most K
         capacity = min(self.pencil.n, self.basis.shape[1] + 4 * n_b)
-        projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
-                                self._hermitian, capacity)
+        mass, damping, stiffness, aero = self._basis_reduced
+        reduced = (mass + np.tensordot(self.pencil.aero_weights(K), aero, axes=1), damping, stiffness)
+        projection = Projection(mats, norms, self.basis, None, self._hermitian, capacity, reduced)
         if warm is not None:
             projection.expand(warm)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p

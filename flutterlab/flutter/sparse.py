@@ -79,12 +79,29 @@ class SparsePencil:
     def matrix(self, values):
         return sp.csc_matrix((values, self.indices, self.indptr), shape=(self.n, self.n))
 
+    def aero_weights(self, K: float) -> np.ndarray:
+        """``rho FD_i(K)``, the weights of the aerodynamic bases in ``A_ae(K)`` (len(aero),)."""
+        return self.rho * np.atleast_1d(self._weights(np.array([K])))[0]
+
     def mass_values(self, K: float) -> np.ndarray:
         """Values of ``M + A_ae(K)`` on the pattern."""
-        w = self.rho * np.atleast_1d(self._weights(np.array([K])))[0]
         out = self.M.astype(complex)
-        out[self._aero_pos] += self._aero.T @ w
+        out[self._aero_pos] += self._aero.T @ self.aero_weights(K)
         return out
+
+    def projected(self, basis):
+        """``(B^T M B, B^T C B, B^T K_s B, A)`` for a real basis B (n, p), ``A`` (len(aero), p, p) the
+        aerodynamic bases' ``B^T A_i B``: then ``B^T (M + A_ae(K)) B = B^T M B + sum_i w_i A[i]``
+        (``w = aero_weights(K)``) costs no product with an n x p block per K."""
+        basis = np.asarray(basis, dtype=float)
+        fixed = [basis.T @ (self.matrix(values) @ basis) for values in (self.M, self.C, self.Ks)]
+        aero = []
+        rows = self._aero.tocsr()
+        for i in range(rows.shape[0]):
+            values = np.zeros(self._pattern_keys.size, dtype=rows.dtype)
+            values[self._aero_pos] = rows.getrow(i).toarray().ravel()
+            aero.append(basis.T @ (self.matrix(values) @ basis))
+        return (*fixed, np.array(aero))
 
     def mass_derivative_values(self, K: float, step=1e-6) -> np.ndarray:
         """Values of ``d(M + A_ae)/dK`` on the pattern: the weights' central difference over
