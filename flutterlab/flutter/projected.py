@@ -261,6 +261,8 @@ class ProjectedRoots:
     #: (n_b,) how far each root moved in the last expansion (STAGNANT_ERROR times that where it
     #: stagnated): a bound on its error
     moved: np.ndarray
+    #: the corrections ``T(s_g)^{-1} r`` of these X and R solved already (branch -> (n,) vector)
+    corrections: dict
 
 
 def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
@@ -303,6 +305,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
+        corrections = {}
         if iteration > 0:
             # a root that has just converged moved by its whole error in the last expansion (1e-5
             # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
@@ -310,11 +313,11 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled, estimate, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            settled, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
-            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
+            return ProjectedRoots(lam, X, R, shifts, iteration, moved, corrections)
         if iteration == PROJECTED_ITERATIONS:
             return None
         blocks = []
@@ -344,17 +347,17 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # it just converged) says nothing of its error; the error estimate on the corrected
             # vector does (measured on the multi-pylon bridge: the roots Newton then polished moved
             # by 1e-11..1e-10 relative, their last steps read 1e-7..1e-5, and each cost three LUs)
-            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved))
+            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved), corrections)
         previous = lam
     return None
 
 
 def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
-    """``(settled, estimate, corrections)`` for the ``unsure`` roots: :func:`.sparse.error_estimate`
-    on the corrected vector ``x - T(s_g)^{-1} r`` (relative to |lambda|; inf for the others), with
-    the groups' kept LUs, whether it is below PROJECTED_STEP, and the corrections
-    ``T(s_g)^{-1} r`` by root (a residual inverse iteration's direction, for the next expansion)."""
-    estimate = np.full(lam.size, np.inf)
+    """``(settled, corrections)``: which of the ``unsure`` roots have converged by
+    :func:`.sparse.error_estimate` on the corrected vector ``x - T(s_g)^{-1} r`` (below
+    PROJECTED_STEP relative), with the groups' kept LUs, and the corrections ``T(s_g)^{-1} r`` it
+    solved for, by branch (the caller's error estimate takes them again when these X and R are final)."""
+    settled = np.zeros(lam.size, dtype=bool)
     corrections = {}
     for g, members in enumerate(groups):
         chosen = members[unsure[members]]
@@ -363,9 +366,10 @@ def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
         solved = solves(shifts[g], R[:, chosen], keep=True)
         if solved is None:
             continue
-        estimate[chosen] = error_estimate(mats, lam[chosen], X[:, chosen] - solved) / np.abs(lam[chosen])
+        estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
+        settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
         corrections.update(zip(chosen.tolist(), solved.T))
-    return estimate < PROJECTED_STEP, estimate, corrections
+    return settled, corrections
 
 
 def _clusters(lam, indices):
@@ -381,13 +385,21 @@ def _clusters(lam, indices):
     return runs + [run]
 
 
-def corrected_vectors(solves, groups, shifts, X, R):
-    """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken."""
+def corrected_vectors(solves, groups, shifts, X, R, known=None):
+    """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken (``known``:
+    the corrections solved already, branch -> vector, as :func:`_settled` left them)."""
+    known = known or {}
     out = np.array(X, dtype=complex)
     for g, members in enumerate(groups):
-        solved = solves(shifts[g], R[:, members], keep=True)
+        for b in members:
+            if b in known:
+                out[:, b] -= known[b]
+        todo = np.array([b for b in members if b not in known], dtype=int)
+        if todo.size == 0:
+            continue
+        solved = solves(shifts[g], R[:, todo], keep=True)
         if solved is not None:
-            out[:, members] -= solved
+            out[:, todo] -= solved
     return out
 
 
@@ -444,7 +456,7 @@ class ProjectedStrategy:
         if found is None:
             return None
         counts = {"expansions": found.expansions, "factorizations": solves.factorizations}
-        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R)
+        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
         error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
             lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)
