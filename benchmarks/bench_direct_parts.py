@@ -74,15 +74,15 @@ def instrument() -> _Timers:
         def solve(self, b, trans="N"):
             return timers.wrap("LU solves", self._lu.solve)(b, trans=trans)
 
-    def counted(matrix):
+    def counted(matrix, *args, **kwargs):
         timers.factorizations += 1
-        lu = timers.wrap("factorizations", factorize)(matrix)
+        lu = timers.wrap("factorizations", factorize)(matrix, *args, **kwargs)
         return None if lu is None else _LU(lu)
 
     for name in ("sparse", "projected", "arnoldi", "eigen"):
         if hasattr(modules[name], "factorize"):
             modules[name].factorize = counted
-    for name in ("mass_values", "coefficients", "T"):
+    for name in ("mass_values", "coefficients", "T", "T_banded"):
         setattr(sparse.SparsePencil, name, timers.wrap("assembly", getattr(sparse.SparsePencil, name)))
     for name in ("projected", "predictor"):
         modules[name].companion_roots = timers.wrap("small dense eig", modules[name].companion_roots)

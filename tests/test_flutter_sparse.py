@@ -70,3 +70,29 @@ def test_sparse_direct_matches_dense_on_the_paper_cantilever():
     assert sparse.U == pytest.approx(dense.U, rel=1e-8)
     assert sparse.omega == pytest.approx(dense.omega, rel=1e-8)
     assert sparse.mode == dense.mode
+
+
+def test_the_banded_ordering_is_a_symmetric_permutation_and_its_lu_solves_with_T():
+    """``T_banded`` is ``P T P^T`` gathered from the pencil's values (compared with scipy's indexing),
+    and ``ReorderedLU`` solves with T itself: against SuperLU's default LU of T, to the conditioning."""
+    from flutterlab.flutter.direct import direct_problem
+    from flutterlab.flutter.sparse import ReorderedLU, factorize
+
+    from test_flutter_direct import cantilever
+
+    problem = direct_problem(cantilever(30), damping=0.005, solver="sparse")[0]
+    pencil = problem.pencil
+    values = pencil.mass_values(0.7)
+    shift = 0.02 + 1.3j
+    order = pencil.banded_order()[0]
+    assert np.array_equal(np.sort(order), np.arange(pencil.n))
+    T = pencil.T(shift, values)
+    banded = pencil.T_banded(shift, values)
+    assert abs(banded - T[order][:, order]).max() == 0
+    B = np.random.default_rng(3).standard_normal((pencil.n, 4)) + 0j
+    x = ReorderedLU(factorize(banded, {"permc_spec": "NATURAL"}), order).solve(B)
+    reference = factorize(T).solve(B)
+    # both are backward stable: they differ by about cond(T) eps
+    condition = np.linalg.cond(T.toarray())
+    assert np.linalg.norm(x - reference) <= 100 * condition * np.finfo(float).eps * np.linalg.norm(reference)
+    assert np.linalg.norm(T @ x - B) <= 1e-12 * abs(T).max() * np.linalg.norm(x)

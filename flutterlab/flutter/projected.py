@@ -51,7 +51,6 @@ not converge within PROJECTED_ITERATIONS expansions is solved by shift-invert Ar
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,7 +59,7 @@ from ..errors import ModelError
 from .eigen import companion_roots
 from .matching import select_continuing
 from .roots import band_shift, branch_groups, checked_roots
-from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize, times as _times
+from .sparse import RESIDUAL_TOLERANCE, ReorderedLU, SolverError, backward_error, error_estimate, factorize, times as _times
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
 #: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
@@ -86,7 +85,19 @@ SHARED = 1e-2
 DEPENDENT = float(np.sqrt(np.finfo(float).eps))
 #: A direction of which orthogonalization left less than this fraction is orthogonalized a third
 #: time (see :meth:`Projection.expand`).
-THIRD_PASS = float(os.environ.get("PERK_THIRD", "1e-3"))
+#: (Measured on the multi-pylon bridges: the warm start's and the static corrections' directions keep
+#: 1e-4..0.2 of their norm, Newton's 1e-8..1e-6; with or without the third pass the basis is
+#: orthonormal to 3e-14 at 7,834 DOFs.  So the two large expansions of a K take two passes, the
+#: Newton ones three, as before.)
+THIRD_PASS = 1e-3
+#: SuperLU's options for the expansions' LUs, of ``P T(s) P^T`` in the pencil's reverse
+#: Cuthill-McKee ordering (:meth:`.sparse.SparsePencil.banded_order`, formed once per problem):
+#: no column ordering per LU (SuperLU's default, COLAMD on the pattern of ``A^T A``, is recomputed at
+#: every LU of the same pattern), partial pivoting kept.  Measured (CPU, min of 4): 7,834 DOFs 0.0123
+#: against 0.0136 s per LU, 15,862 DOFs 0.0237 against 0.0300 s; L + U 6 % and 16 % smaller.  These
+#: LUs only make expansion directions and the corrections the error estimates are taken on; Newton's
+#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.
+BANDED_OPTIONS = {"permc_spec": "NATURAL"}
 
 
 def _adjoint_times(V, W):
@@ -100,12 +111,13 @@ class Projection:
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
     ``(Mt V, C V, K_s V)`` on it, or ``reduced`` the three ``V^H A V`` (for the first reduced
-    matrices only); ``hermitian`` says which of the three are.  Only V is kept (n x p, in a buffer that grows by half when full), not the
-    products A V: a Ritz pair's residual ``T(lambda) V y`` is three sparse products with the
-    n x k block ``x = V y`` (about a tenth of the dense ``(A V) y`` at p = 100 and 10 nonzeros a row:
-    the multi-pylon bridges' stiffness has about that), and an expansion by q columns costs three sparse products with an
-    n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new rows
-    and columns of the three reduced matrices.
+    matrices only); ``hermitian`` says which of the three are.  Only V is kept (n x p, in a buffer
+    that grows by half when full), not the products A V: the residuals of k Ritz pairs
+    ``T(lambda) X``, ``X = V y``, are three sparse products with X (3 nnz(T) k multiply-adds, about
+    30 n k on the multi-pylon bridges, whose pattern has about 10 nonzeros a row) instead of three
+    dense ``(A V) y`` (3 p n k, p ~ 100), and an expansion by q columns costs three sparse products
+    with an n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new
+    rows and columns of the three reduced matrices.  (Keeping A V also held three more n x p buffers.)
     """
 
     def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None, reduced=None):
@@ -218,7 +230,8 @@ class Projection:
 
 
 class ShiftedSolves:
-    """``T(s)^{-1} B`` at one K, with one sparse LU per shift.
+    """``T(s)^{-1} B`` at one K, with one sparse LU per shift (of ``P T(s) P^T`` in the pencil's
+    banded ordering, BANDED_OPTIONS).
 
     The groups' shifts are kept (``keep=True``: the error estimate solves with them again);
     an LU at a Ritz value serves one expansion and is freed (a 24,000-DOF model's LU holds
@@ -231,10 +244,11 @@ class ShiftedSolves:
 
     def _factor(self, shift):
         self.factorizations += 1
-        lu = factorize(self.pencil.T(shift, self.mass_values))
+        order = self.pencil.banded_order()[0]
+        lu = factorize(self.pencil.T_banded(shift, self.mass_values), BANDED_OPTIONS)
         if lu is None:  # the shift is an eigenvalue: move it off
-            lu = factorize(self.pencil.T(shift * (1 + 1e-7), self.mass_values))
-        return lu
+            lu = factorize(self.pencil.T_banded(shift * (1 + 1e-7), self.mass_values), BANDED_OPTIONS)
+        return None if lu is None else ReorderedLU(lu, order)
 
     def __call__(self, shift: complex, B, keep: bool = False):
         if shift in self._kept:

@@ -122,6 +122,30 @@ class SparsePencil:
     def T(self, lam: complex, mass_values) -> sp.csc_matrix:
         return self.matrix(lam * lam * mass_values + lam * self.C + self.Ks)
 
+    def banded_order(self):
+        """``(order, values, indices, indptr)``: the reverse Cuthill-McKee ordering of the pattern
+        (symmetric), and the permuted pattern with the index of each of its values in the pencil's
+        value arrays; formed once.  ``P A P^T`` for a pencil matrix A is then a gather of its values."""
+        if getattr(self, "_banded", None) is None:
+            from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+            n = self.n
+            order = reverse_cuthill_mckee(self.matrix(np.ones(self.nnz)).tocsr(), symmetric_mode=True)
+            inverse = np.argsort(order)
+            rows, cols = self._pattern_keys % n, self._pattern_keys // n
+            keys = inverse[cols].astype(np.int64) * n + inverse[rows]
+            values = np.argsort(keys)
+            keys = keys[values]
+            self._banded = (order, values, (keys % n).astype(np.int32),
+                            np.searchsorted(keys, np.arange(n + 1, dtype=np.int64) * n).astype(np.int32))
+        return self._banded
+
+    def T_banded(self, lam: complex, mass_values) -> sp.csc_matrix:
+        """``P T(lambda) P^T`` in the ordering of :meth:`banded_order`."""
+        _, values, indices, indptr = self.banded_order()
+        full = lam * lam * mass_values + lam * self.C + self.Ks
+        return sp.csc_matrix((full[values], indices, indptr), shape=(self.n, self.n))
+
 
 def times(matrix, X):
     """``matrix @ X`` for a complex block X; a real sparse matrix acts on the real and imaginary
@@ -165,8 +189,20 @@ def error_estimate(mats, lam, X) -> np.ndarray:
         return np.abs(np.einsum("ij,ij->j", X.conj(), R)) / derivative
 
 
-def factorize(matrix):
+def factorize(matrix, options=None):
+    """SuperLU's LU of ``matrix`` (``options``: splu's keywords; default its own), None when exactly singular."""
     try:
-        return spla.splu(matrix.tocsc())
+        return spla.splu(matrix.tocsc(), **(options or {}))
     except RuntimeError:  # exactly singular: the shift is an eigenvalue
         return None
+
+
+class ReorderedLU:
+    """The LU of ``P A P^T`` (``order``: P's rows) solving with A: ``A^{-1} B = P^T (P A P^T)^{-1} P B``."""
+
+    def __init__(self, lu, order):
+        self.lu, self.order = lu, order
+        self.inverse = np.argsort(order)
+
+    def solve(self, B):
+        return self.lu.solve(np.ascontiguousarray(np.asarray(B)[self.order]))[self.inverse]
