@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ..errors import ModelError
 
@@ -127,8 +128,6 @@ class SparsePencil:
         (symmetric), and the permuted pattern with the index of each of its values in the pencil's
         value arrays; formed once.  ``P A P^T`` for a pencil matrix A is then a gather of its values."""
         if getattr(self, "_banded", None) is None:
-            from scipy.sparse.csgraph import reverse_cuthill_mckee
-
             n = self.n
             order = reverse_cuthill_mckee(self.matrix(np.ones(self.nnz)).tocsr(), symmetric_mode=True)
             inverse = np.argsort(order)
