@@ -95,12 +95,23 @@ def instrument() -> _Timers:
 
 def floor(problem, factorize, K: float, repeats: int = 5) -> float:
     """The benchmark's floor (CPU s): one sparse LU of ``T(1.5 i)`` at K and one solve, the least of
-    ``repeats`` (``factorize``: :func:`flutterlab.flutter.sparse.factorize`, not the timed one)."""
-    values = problem.pencil.mass_values(float(K))
+    ``repeats`` (``factorize``: :func:`flutterlab.flutter.sparse.factorize`, not the timed one), and
+    of the two ways the solver factors T: SuperLU's own ordering, and the projected path's banded one
+    (``P T P^T`` in the pencil's reverse Cuthill-McKee ordering, :data:`.projected.BANDED_OPTIONS`),
+    10-25 % cheaper: a floor on the dearer LU would flatter the ratio."""
+    from flutterlab.flutter.projected import BANDED_OPTIONS
+
+    pencil = problem.pencil
+    values = pencil.mass_values(float(K))
+    rhs = np.ones(problem.n, dtype=complex)
     floors = []
     for _ in range(repeats):
         start = time.process_time()
-        factorize(problem.pencil.T(1.5j, values)).solve(np.ones(problem.n, dtype=complex))
+        factorize(pencil.T(1.5j, values)).solve(rhs)
+        floors.append(time.process_time() - start)
+        start = time.process_time()
+        order = pencil.banded_order()[0]
+        factorize(pencil.T_banded(1.5j, values), BANDED_OPTIONS).solve(rhs[order])
         floors.append(time.process_time() - start)
     return min(floors)
 
