@@ -74,15 +74,15 @@ def instrument() -> _Timers:
         def solve(self, b, trans="N"):
             return timers.wrap("LU solves", self._lu.solve)(b, trans=trans)
 
-    def counted(matrix):
+    def counted(matrix, *args, **kwargs):
         timers.factorizations += 1
-        lu = timers.wrap("factorizations", factorize)(matrix)
+        lu = timers.wrap("factorizations", factorize)(matrix, *args, **kwargs)
         return None if lu is None else _LU(lu)
 
     for name in ("sparse", "projected", "arnoldi", "eigen"):
         if hasattr(modules[name], "factorize"):
             modules[name].factorize = counted
-    for name in ("mass_values", "coefficients", "T"):
+    for name in ("mass_values", "coefficients", "T", "T_banded"):
         setattr(sparse.SparsePencil, name, timers.wrap("assembly", getattr(sparse.SparsePencil, name)))
     for name in ("projected", "predictor"):
         modules[name].companion_roots = timers.wrap("small dense eig", modules[name].companion_roots)
@@ -95,12 +95,23 @@ def instrument() -> _Timers:
 
 def floor(problem, factorize, K: float, repeats: int = 5) -> float:
     """The benchmark's floor (CPU s): one sparse LU of ``T(1.5 i)`` at K and one solve, the least of
-    ``repeats`` (``factorize``: :func:`flutterlab.flutter.sparse.factorize`, not the timed one)."""
-    values = problem.pencil.mass_values(float(K))
+    ``repeats`` (``factorize``: :func:`flutterlab.flutter.sparse.factorize`, not the timed one), and
+    of the two ways the solver factors T: SuperLU's own ordering, and the projected path's banded one
+    (``P T P^T`` in the pencil's reverse Cuthill-McKee ordering, :data:`.projected.BANDED_OPTIONS`),
+    10-25 % cheaper: a floor on the dearer LU would flatter the ratio."""
+    from flutterlab.flutter.projected import BANDED_OPTIONS
+
+    pencil = problem.pencil
+    values = pencil.mass_values(float(K))
+    rhs = np.ones(problem.n, dtype=complex)
     floors = []
     for _ in range(repeats):
         start = time.process_time()
-        factorize(problem.pencil.T(1.5j, values)).solve(np.ones(problem.n, dtype=complex))
+        factorize(pencil.T(1.5j, values)).solve(rhs)
+        floors.append(time.process_time() - start)
+        start = time.process_time()
+        order = pencil.banded_order()[0]
+        factorize(pencil.T_banded(1.5j, values), BANDED_OPTIONS).solve(rhs[order])
         floors.append(time.process_time() - start)
     return min(floors)
 

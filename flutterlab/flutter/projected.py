@@ -59,7 +59,7 @@ from ..errors import ModelError
 from .eigen import companion_roots
 from .matching import select_continuing
 from .roots import band_shift, branch_groups, checked_roots
-from .sparse import RESIDUAL_TOLERANCE, SolverError, backward_error, error_estimate, factorize
+from .sparse import RESIDUAL_TOLERANCE, ReorderedLU, SolverError, backward_error, error_estimate, factorize, times as _times
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
 #: eigenvalue moved by less than this (relative) in the last expansion.  (The backward error
@@ -83,6 +83,21 @@ SHARED = 1e-2
 #: moved by 1e-8 after one such expansion and then diverged, on some BLAS kernels and not on
 #: others: the fallbacks to Arnoldi of issue 19.)
 DEPENDENT = float(np.sqrt(np.finfo(float).eps))
+#: A direction of which orthogonalization left less than this fraction is orthogonalized a third
+#: time (see :meth:`Projection.expand`).
+#: (Measured on the multi-pylon bridges: the warm start's and the static corrections' directions keep
+#: 1e-4..0.2 of their norm, Newton's 1e-8..1e-6; with or without the third pass the basis is
+#: orthonormal to 3e-14 at 7,834 DOFs.  So the two large expansions of a K take two passes, the
+#: Newton ones three, as before.)
+THIRD_PASS = 1e-3
+#: SuperLU's options for the expansions' LUs, of ``P T(s) P^T`` in the pencil's reverse
+#: Cuthill-McKee ordering (:meth:`.sparse.SparsePencil.banded_order`, formed once per problem):
+#: no column ordering per LU (SuperLU's default, COLAMD on the pattern of ``A^T A``, is recomputed at
+#: every LU of the same pattern), partial pivoting kept.  Measured (CPU, min of 4): 7,834 DOFs 0.0123
+#: against 0.0136 s per LU, 15,862 DOFs 0.0237 against 0.0300 s; L + U 6 % and 16 % smaller.  These
+#: LUs only make expansion directions and the corrections the error estimates are taken on; Newton's
+#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.
+BANDED_OPTIONS = {"permc_spec": "NATURAL"}
 
 
 def _adjoint_times(V, W):
@@ -95,22 +110,27 @@ class Projection:
 
     ``mats = (Mt, C, K_s)`` (sparse, at one K) and ``norms`` their Frobenius norms (for the
     backward error); ``basis`` (n, p0) orthonormal columns and ``products`` the three
-    ``(Mt V, C V, K_s V)``; ``hermitian`` says which of the three are.  The products are kept
-    (n x p each, in buffers that grow by half when full): the residual of a Ritz pair ``V y`` is then a dense product, and an expansion
-    by q columns costs three sparse products with an n x q block and the new rows and columns
-    of the three reduced matrices.
+    ``(Mt V, C V, K_s V)`` on it, or ``reduced`` the three ``V^H A V`` (for the first reduced
+    matrices only); ``hermitian`` says which of the three are.  Only V is kept (n x p, in a buffer
+    that grows by half when full), not the products A V: the residuals of k Ritz pairs
+    ``T(lambda) X``, ``X = V y``, are three sparse products with X (3 nnz(T) k multiply-adds, about
+    30 n k on the multi-pylon bridges, whose pattern has about 10 nonzeros a row) instead of three
+    dense ``(A V) y`` (3 p n k, p ~ 100), and an expansion by q columns costs three sparse products
+    with an n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new
+    rows and columns of the three reduced matrices.  (Keeping A V also held three more n x p buffers.)
     """
 
-    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None):
+    def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None, reduced=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
-        self._size, self._last = p, None
+        self._size, self._last, self._adjoints = p, None, {}
         # room for what the expansions of one K add (``capacity`` columns in all, when the caller
         # knows): a buffer that grows is copied, and the old and new ones are held at once
-        self._buffers = [np.empty((n, max(capacity or 2 * p, p)), dtype=complex) for _ in range(4)]
-        for buffer, values in zip(self._buffers, (basis,) + tuple(products)):
-            buffer[:, :p] = values
-        self.reduced = [_adjoint_times(self.V, product) for product in self.products]
+        self._buffer = np.empty((n, max(capacity or 2 * p, p)), dtype=complex)
+        self._buffer[:, :p] = basis
+        # ``reduced``: the three ``V^H A V`` when the caller has them (products is then not used)
+        self.reduced = [np.asarray(r, dtype=complex) for r in reduced] if reduced is not None else \
+            [_adjoint_times(self.V, product) for product in products]
 
     @property
     def size(self) -> int:
@@ -118,23 +138,23 @@ class Projection:
 
     @property
     def V(self):
-        return self._buffers[0][:, : self._size]
+        return self._buffer[:, : self._size]
 
-    @property
-    def products(self):
-        return [buffer[:, : self._size] for buffer in self._buffers[1:]]
-
-    def _append(self, blocks):
-        n, capacity = self._buffers[0].shape
-        p, q = self._size, blocks[0].shape[1]
+    def _append(self, block):
+        n, capacity = self._buffer.shape
+        p, q = self._size, block.shape[1]
         if p + q > capacity:
-            grown = max(p + q, capacity + capacity // 2)
-            for i, buffer in enumerate(self._buffers):
-                self._buffers[i] = np.empty((n, grown), dtype=complex)
-                self._buffers[i][:, :p] = buffer[:, :p]
-        for buffer, block in zip(self._buffers, blocks):
-            buffer[:, p:p + q] = block
+            grown = np.empty((n, max(p + q, capacity + capacity // 2)), dtype=complex)
+            grown[:, :p] = self._buffer[:, :p]
+            self._buffer = grown
+        self._buffer[:, p:p + q] = block
         self._size = p + q
+
+    def _adjoint(self, i):
+        """``mats[i]^H`` (csr), formed once: the left block of a non-Hermitian reduced matrix."""
+        if i not in self._adjoints:
+            self._adjoints[i] = self.mats[i].conj().T.tocsr()
+        return self._adjoints[i]
 
     def expand(self, W) -> int:
         """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
@@ -159,23 +179,27 @@ class Projection:
         if not keep.any():
             return 0
         W = W[:, keep] / left[keep]
-        # the remainders are orthogonal to V relative to the directions' norm, i.e. to eps / left
-        # of their own: once more
-        W -= self.V @ _adjoint_times(self.V, W)
+        # after two passes a remainder is orthogonal to V to about eps of its own norm when the
+        # first pass left much more than round-off of it (Giraud, Langou and Rozloznik, 2005,
+        # "twice is enough"); once more for the directions that had little left
+        small = left[keep] < THIRD_PASS
+        if small.any():
+            W[:, small] -= self.V @ _adjoint_times(self.V, W[:, small])
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
         if Q.shape[1] == 0:
             return 0
-        new = [m @ Q for m in self.mats]
-        for i in range(3):
-            top = _adjoint_times(self.V, new[i])
+        Q = np.ascontiguousarray(Q)
+        for i, matrix in enumerate(self.mats):
+            new = _times(matrix, Q)
+            top = _adjoint_times(self.V, new)
             # a Hermitian matrix (C and K_s are real symmetric; Mt = M + A_ae is not) saves a
-            # product: Q^H C V = (V^H C Q)^H
-            left = top.conj().T if self.hermitian[i] else _adjoint_times(Q, self.products[i])
-            corner = _adjoint_times(Q, new[i])
+            # product: Q^H C V = (V^H C Q)^H; else Q^H Mt V = (Mt^H Q)^H V
+            left = top.conj().T if self.hermitian[i] else _adjoint_times(_times(self._adjoint(i), Q), self.V)
+            corner = _adjoint_times(Q, new)
             self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
-        self._append([Q] + new)
+        self._append(Q)
         return Q.shape[1]
 
     def roots(self):
@@ -188,23 +212,26 @@ class Projection:
     def derivatives(self, lam, y):
         """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
         (from the products :meth:`residuals` formed for the same pairs, when it did)."""
-        mtv, cv, _ = self.products
         if self._last is not None and self._last[0] is lam and self._last[1] is y:
-            my, cy = self._last[2:]
+            mx, cx = self._last[2:]
         else:
-            my, cy = mtv @ y, cv @ y
-        return my * (2 * lam) + cy
+            X = self.V @ y
+            mx, cx = self.mats[0] @ X, _times(self.mats[1], X)
+        return mx * (2 * lam) + cx
 
     def residuals(self, lam, y):
-        """``(X, R)``: the Ritz vectors ``V y`` and their residuals ``T(lambda) V y`` (n, k)."""
-        mtv, cv, kv = self.products
-        my, cy = mtv @ y, cv @ y
-        self._last = (lam, y, my, cy)
-        return self.V @ y, my * lam**2 + cy * lam + kv @ y
+        """``(X, R)``: the Ritz vectors ``X = V y`` and their residuals ``T(lambda) X`` (n, k), by
+        sparse products with X."""
+        mt, c, ks = self.mats
+        X = self.V @ y
+        mx, cx = mt @ X, _times(c, X)
+        self._last = (lam, y, mx, cx)
+        return X, mx * lam**2 + cx * lam + _times(ks, X)
 
 
 class ShiftedSolves:
-    """``T(s)^{-1} B`` at one K, with one sparse LU per shift.
+    """``T(s)^{-1} B`` at one K, with one sparse LU per shift (of ``P T(s) P^T`` in the pencil's
+    banded ordering, BANDED_OPTIONS).
 
     The groups' shifts are kept (``keep=True``: the error estimate solves with them again);
     an LU at a Ritz value serves one expansion and is freed (a 24,000-DOF model's LU holds
@@ -217,10 +244,11 @@ class ShiftedSolves:
 
     def _factor(self, shift):
         self.factorizations += 1
-        lu = factorize(self.pencil.T(shift, self.mass_values))
+        order = self.pencil.banded_order()[0]
+        lu = factorize(self.pencil.T_banded(shift, self.mass_values), BANDED_OPTIONS)
         if lu is None:  # the shift is an eigenvalue: move it off
-            lu = factorize(self.pencil.T(shift * (1 + 1e-7), self.mass_values))
-        return lu
+            lu = factorize(self.pencil.T_banded(shift * (1 + 1e-7), self.mass_values), BANDED_OPTIONS)
+        return None if lu is None else ReorderedLU(lu, order)
 
     def __call__(self, shift: complex, B, keep: bool = False):
         if shift in self._kept:
@@ -247,6 +275,8 @@ class ProjectedRoots:
     #: (n_b,) how far each root moved in the last expansion (STAGNANT_ERROR times that where it
     #: stagnated): a bound on its error
     moved: np.ndarray
+    #: the corrections ``T(s_g)^{-1} r`` of these X and R solved already (branch -> (n,) vector)
+    corrections: dict
 
 
 def projected_roots(projection, solves, groups, predicted_coordinates, lam_predicted, select):
@@ -289,6 +319,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
+        corrections = {}
         if iteration > 0:
             # a root that has just converged moved by its whole error in the last expansion (1e-5
             # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
@@ -296,11 +327,11 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            settled, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
-            return ProjectedRoots(lam, X, R, shifts, iteration, moved)
+            return ProjectedRoots(lam, X, R, shifts, iteration, moved, corrections)
         if iteration == PROJECTED_ITERATIONS:
             return None
         blocks = []
@@ -330,15 +361,18 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # it just converged) says nothing of its error; the error estimate on the corrected
             # vector does (measured on the multi-pylon bridge: the roots Newton then polished moved
             # by 1e-11..1e-10 relative, their last steps read 1e-7..1e-5, and each cost three LUs)
-            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved))
+            return ProjectedRoots(lam, X, R, shifts, iteration, np.where(pending, 0.0, moved), corrections)
         previous = lam
     return None
 
 
 def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
-    """Which of the ``unsure`` roots have converged by :func:`.sparse.error_estimate` on the corrected
-    vector ``x - T(s_g)^{-1} r`` (below PROJECTED_STEP relative), with the groups' kept LUs."""
+    """``(settled, corrections)``: which of the ``unsure`` roots have converged by
+    :func:`.sparse.error_estimate` on the corrected vector ``x - T(s_g)^{-1} r`` (below
+    PROJECTED_STEP relative), with the groups' kept LUs, and the corrections ``T(s_g)^{-1} r`` it
+    solved for, by branch (the caller's error estimate takes them again when these X and R are final)."""
     settled = np.zeros(lam.size, dtype=bool)
+    corrections = {}
     for g, members in enumerate(groups):
         chosen = members[unsure[members]]
         if chosen.size == 0:
@@ -348,7 +382,8 @@ def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
             continue
         estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
         settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
-    return settled
+        corrections.update(zip(chosen.tolist(), solved.T))
+    return settled, corrections
 
 
 def _clusters(lam, indices):
@@ -364,13 +399,21 @@ def _clusters(lam, indices):
     return runs + [run]
 
 
-def corrected_vectors(solves, groups, shifts, X, R):
-    """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken."""
+def corrected_vectors(solves, groups, shifts, X, R, known=None):
+    """``x' = x - T(s_g)^{-1} r`` for every branch: where the error estimate is taken (``known``:
+    the corrections solved already, branch -> vector, as :func:`_settled` left them)."""
+    known = known or {}
     out = np.array(X, dtype=complex)
     for g, members in enumerate(groups):
-        solved = solves(shifts[g], R[:, members], keep=True)
+        for b in members:
+            if b in known:
+                out[:, b] -= known[b]
+        todo = np.array([b for b in members if b not in known], dtype=int)
+        if todo.size == 0:
+            continue
+        solved = solves(shifts[g], R[:, todo], keep=True)
         if solved is not None:
-            out[:, members] -= solved
+            out[:, todo] -= solved
     return out
 
 
@@ -394,7 +437,9 @@ class ProjectedStrategy:
     def __init__(self, pencil, damping, stiffness, basis, followed, vector_dtype=complex):
         self.pencil, self.vector_dtype = pencil, vector_dtype
         self.basis = np.linalg.qr(np.asarray(basis, dtype=float))[0]
-        self.basis_products = (damping @ self.basis, stiffness @ self.basis)
+        # B^T M B, B^T C B, B^T K_s B and the aerodynamic bases' B^T A_i B, once: the starting
+        # reduced matrices of every K without a product with the n x p0 basis
+        self._basis_reduced = pencil.projected(self.basis)
         self._followed_coordinates = self.basis.T @ followed
         self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, stiffness))
 
@@ -411,8 +456,9 @@ class ProjectedStrategy:
         n_b = len(lam_p)
         # the modes, the warm start and three expansions of every root: enough for most K
         capacity = min(self.pencil.n, self.basis.shape[1] + 4 * n_b)
-        projection = Projection(mats, norms, self.basis, (mats[0] @ self.basis,) + self.basis_products,
-                                self._hermitian, capacity)
+        mass, damping, stiffness, aero = self._basis_reduced
+        reduced = (mass + np.tensordot(self.pencil.aero_weights(K), aero, axes=1), damping, stiffness)
+        projection = Projection(mats, norms, self.basis, None, self._hermitian, capacity, reduced)
         if warm is not None:
             projection.expand(warm)  # the roots of the last K solved: a warm start
         coordinates = self._followed_coordinates @ y_p
@@ -424,7 +470,7 @@ class ProjectedStrategy:
         if found is None:
             return None
         counts = {"expansions": found.expansions, "factorizations": solves.factorizations}
-        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R)
+        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
         error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
             lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)

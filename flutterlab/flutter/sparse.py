@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ..errors import ModelError
 
@@ -93,12 +94,29 @@ class SparsePencil:
         values = np.concatenate([mass_values, self.C, self.Ks])[order]
         return sp.csc_matrix((values, indices, indptr), shape=(3 * self.n, self.n))
 
+    def aero_weights(self, K: float) -> np.ndarray:
+        """``rho FD_i(K)``, the weights of the aerodynamic bases in ``A_ae(K)`` (len(aero),)."""
+        return self.rho * np.atleast_1d(self._weights(np.array([K])))[0]
+
     def mass_values(self, K: float) -> np.ndarray:
         """Values of ``M + A_ae(K)`` on the pattern."""
-        w = self.rho * np.atleast_1d(self._weights(np.array([K])))[0]
         out = self.M.astype(complex)
-        out[self._aero_pos] += self._aero.T @ w
+        out[self._aero_pos] += self._aero.T @ self.aero_weights(K)
         return out
+
+    def projected(self, basis):
+        """``(B^T M B, B^T C B, B^T K_s B, A)`` for a real basis B (n, p), ``A`` (len(aero), p, p) the
+        aerodynamic bases' ``B^T A_i B``: then ``B^T (M + A_ae(K)) B = B^T M B + sum_i w_i A[i]``
+        (``w = aero_weights(K)``) costs no product with an n x p block per K."""
+        basis = np.asarray(basis, dtype=float)
+        fixed = [basis.T @ (self.matrix(values) @ basis) for values in (self.M, self.C, self.Ks)]
+        aero = []
+        rows = self._aero.tocsr()
+        for i in range(rows.shape[0]):
+            values = np.zeros(self._pattern_keys.size, dtype=rows.dtype)
+            values[self._aero_pos] = rows.getrow(i).toarray().ravel()
+            aero.append(basis.T @ (self.matrix(values) @ basis))
+        return (*fixed, np.array(aero))
 
     def mass_derivative_values(self, K: float, step=1e-6) -> np.ndarray:
         """Values of ``d(M + A_ae)/dK`` on the pattern: the weights' central difference over
@@ -119,6 +137,39 @@ class SparsePencil:
     def T(self, lam: complex, mass_values) -> sp.csc_matrix:
         return self.matrix(lam * lam * mass_values + lam * self.C + self.Ks)
 
+    def banded_order(self):
+        """``(order, values, indices, indptr)``: the reverse Cuthill-McKee ordering of the pattern
+        (symmetric), and the permuted pattern with the index of each of its values in the pencil's
+        value arrays; formed once.  ``P A P^T`` for a pencil matrix A is then a gather of its values."""
+        if getattr(self, "_banded", None) is None:
+            n = self.n
+            order = reverse_cuthill_mckee(self.matrix(np.ones(self.nnz)).tocsr(), symmetric_mode=True)
+            inverse = np.argsort(order)
+            rows, cols = self._pattern_keys % n, self._pattern_keys // n
+            keys = inverse[cols].astype(np.int64) * n + inverse[rows]
+            values = np.argsort(keys)
+            keys = keys[values]
+            self._banded = (order, values, (keys % n).astype(np.int32),
+                            np.searchsorted(keys, np.arange(n + 1, dtype=np.int64) * n).astype(np.int32))
+        return self._banded
+
+    def T_banded(self, lam: complex, mass_values) -> sp.csc_matrix:
+        """``P T(lambda) P^T`` in the ordering of :meth:`banded_order`."""
+        _, values, indices, indptr = self.banded_order()
+        full = lam * lam * mass_values + lam * self.C + self.Ks
+        return sp.csc_matrix((full[values], indices, indptr), shape=(self.n, self.n))
+
+
+def times(matrix, X):
+    """``matrix @ X`` for a complex block X; a real sparse matrix acts on the real and imaginary
+    parts as one real block of twice the columns, which gives the same numbers as scipy's product
+    (it would multiply by ``a + 0i``) at about half its cost (measured: 1.3 against 2.5 ms for C
+    times 30 columns at 7,834 DOFs)."""
+    if not sp.issparse(matrix) or np.iscomplexobj(matrix.data) or not np.iscomplexobj(X) or np.ndim(X) != 2:
+        return matrix @ X
+    X = np.ascontiguousarray(X, dtype=complex)
+    return np.ascontiguousarray(matrix @ X.view(float)).view(complex)
+
 
 def backward_error(mats, norms, lam, X, R=None) -> np.ndarray:
     """Relative residual of each pair (lam[j], X[:, j]) of Eq. (14) (Frobenius coefficient norms);
@@ -126,7 +177,7 @@ def backward_error(mats, norms, lam, X, R=None) -> np.ndarray:
     lam = np.asarray(lam)
     if R is None:
         mt, c, ks = mats
-        R = (mt @ X) * lam**2 + (c @ X) * lam + ks @ X
+        R = (mt @ X) * lam**2 + times(c, X) * lam + times(ks, X)
     scale = (np.abs(lam) ** 2 * norms[0] + np.abs(lam) * norms[1] + norms[2]) * np.linalg.norm(X, axis=0)
     return np.linalg.norm(R, axis=0) / scale
 
@@ -144,15 +195,27 @@ def error_estimate(mats, lam, X) -> np.ndarray:
     mt, c, ks = mats
     lam = np.asarray(lam)
     X = X / np.linalg.norm(X, axis=0)
-    MX = mt @ X
-    R = MX * lam**2 + (c @ X) * lam + ks @ X
-    derivative = np.abs(np.einsum("ij,ij->j", X.conj(), MX * (2 * lam) + c @ X))
+    MX, CX = mt @ X, times(c, X)
+    R = MX * lam**2 + CX * lam + times(ks, X)
+    derivative = np.abs(np.einsum("ij,ij->j", X.conj(), MX * (2 * lam) + CX))
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.abs(np.einsum("ij,ij->j", X.conj(), R)) / derivative
 
 
-def factorize(matrix):
+def factorize(matrix, options=None):
+    """SuperLU's LU of ``matrix`` (``options``: splu's keywords; default its own), None when exactly singular."""
     try:
-        return spla.splu(matrix.tocsc())
+        return spla.splu(matrix.tocsc(), **(options or {}))
     except RuntimeError:  # exactly singular: the shift is an eigenvalue
         return None
+
+
+class ReorderedLU:
+    """The LU of ``P A P^T`` (``order``: P's rows) solving with A: ``A^{-1} B = P^T (P A P^T)^{-1} P B``."""
+
+    def __init__(self, lu, order):
+        self.lu, self.order = lu, order
+        self.inverse = np.argsort(order)
+
+    def solve(self, B):
+        return self.lu.solve(np.ascontiguousarray(np.asarray(B)[self.order]))[self.inverse]
