@@ -136,13 +136,20 @@ class Pool:
     def workers(self) -> int:
         return threads(self.client)
 
-    def map(self, function, items, name="flutterlab"):
+    def map(self, function, items, name="flutterlab", spread=False):
         """``[function(shared, item) for item in items]``; on a cluster one task per item, its key
-        ``name-<call>-<index>`` (what a dashboard or a test watching the scheduler sees)."""
+        ``name-<call>-<index>`` (what a dashboard or a test watching the scheduler sees).
+
+        ``spread``: the items are scattered over the workers first (round robin), and each task runs
+        where its item is.  For items of megabytes (a branch's vectors at every K): sent inside
+        their tasks, the four continuation tasks of the 7,834-DOF bridge all ran on one worker, one
+        after the other, while the other worker waited."""
         items = list(items)
         if self.client is None:
             return [function(self.shared, item) for item in items]
         call = uuid.uuid4().hex[:12]
+        if spread:
+            items = self.client.scatter(items, hash=False)
         futures = self.client.map(_apply, [function] * len(items), [self._future] * len(items), items,
                                   key=[f"{name}-{call}-{i}" for i in range(len(items))])
         return self.client.gather(futures)

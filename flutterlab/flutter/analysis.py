@@ -81,7 +81,7 @@ def refine_locally(problem, tracked, pool=None):
             flagged.append(b)
     tasks = [(_branch_alone(tracked, b), scale) for b in flagged]
     points = ([_local_points(problem, task) for task in tasks] if pool is None
-              else pool.map(_local_points, tasks, name="flutterlab-continuation"))
+              else pool.map(_local_points, tasks, name="flutterlab-continuation", spread=True))
     for b, extra in zip(flagged, points):
         if extra is not None:
             tracked.extra[b] = extra
