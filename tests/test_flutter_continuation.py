@@ -127,10 +127,24 @@ def test_the_continued_roots_are_polished_as_newton_eigenpair_polishes(problem):
     mass_values = problem.pencil.mass_values(k)
     mats, norms = problem.pencil.coefficients(k, mass_values)
     polish = problem.continuation.polisher(mass_values, mats, norms)
+    from flutterlab.flutter.eigen import left_eigenvector
+
     for b in range(len(exact[0])):
         start = exact[0][b] * (1 + 1e-7j)  # a root off by more than the sweep's tolerance
         ours, theirs = polish(start, exact[1][:, b]), newton_eigenpair(*mats, start, exact[1][:, b])
-        determined = max(1e-13 * abs(theirs[0]), pair_error(*mats, *theirs)[1])
+        # what the root is determined to: each pair's own error, first order, with the left vector
+        # (|y^H T x| / |y^H T' x|, the Newton step of the two-sided iteration).  The one-sided
+        # estimate (pair_error) is exact only for a complex-symmetric T: on these aerodynamically
+        # coupled roots it read 5-13 times too small, and the two Newtons landed 1.8e-11 apart against
+        # its 1.3e-12 under another BLAS kernel
+        def two_sided(pair):
+            lam, x = pair
+            y = left_eigenvector(problem, k, lam, x)
+            residual = lam * lam * (mats[0] @ x) + lam * (mats[1] @ x) + mats[2] @ x
+            return abs(y.conj() @ residual) / abs(y.conj() @ (2 * lam * (mats[0] @ x) + mats[1] @ x))
+
+        conditioned = two_sided(ours) + two_sided(theirs)
+        determined = max(1e-13 * abs(theirs[0]), pair_error(*mats, *theirs)[1], conditioned)
         assert abs(ours[0] - theirs[0]) <= ERROR_SAFETY * determined
         assert backward_error(mats, norms, np.array([ours[0]]), ours[1][:, None])[0] < RESIDUAL_TOLERANCE
 
