@@ -188,7 +188,7 @@ def test_the_outcome_says_where_an_unresolved_onset_lies():
     import dataclasses
 
     from test_flutter_direct import cantilever
-    from flutterlab.app.workflow import verdict
+    from flutterlab.app.workflow import describe_result, verdict
     from flutterlab.flutter import direct
     from flutterlab.flutter.analysis import solve_grid
     from flutterlab.flutter.onset import refine
@@ -205,3 +205,7 @@ def test_the_outcome_says_where_an_unresolved_onset_lies():
     names = list(result.branches.drop_duplicates("branch").sort_values("branch")["mode"])
     outcome = dataclasses.replace(result, critical=None, onsets=onset_table([jump], names))
     assert verdict(outcome).startswith("**No onset resolved, but a root is unstable**")
+    outcome = dataclasses.replace(outcome, message=message)
+    lines = describe_result(outcome)
+    assert lines[0].startswith("no onset resolved: ") and "no flutter" not in "\n".join(lines)
+    assert "unresolved onset" in "\n".join(lines) and any("no onset is resolved there" in line for line in lines)

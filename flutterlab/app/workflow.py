@@ -273,7 +273,7 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
     if c is None and not unresolved:
         return [f"no flutter: {result.message}"]
     if c is None:
-        lines = [f"no onset resolved: {result.message[:result.message.index('note:')].rstrip().rstrip(';')}"]
+        lines = [f"no onset resolved: {result.message.partition('note:')[0].rstrip().rstrip(';')}"]
     else:
         lines = [
             f"critical: U = {c.U:.4f} m/s, omega = {c.omega:.4f} rad/s (f = {c.frequency_hz:.4f} Hz), "
