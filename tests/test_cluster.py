@@ -231,13 +231,19 @@ def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, rea
     serial = monte_carlo(analysis, d, std, 8, seed=3, client="serial", progress=False)
     on_cluster = monte_carlo(analysis, d, std, 8, seed=3, client=client, progress=False)
     np.testing.assert_array_equal(serial.samples["U"].to_numpy(), on_cluster.samples["U"].to_numpy())
-    # the sparse sweep (Arnoldi at 48 DOFs: about 0.5 s per block), one worker killed in the middle
-    reference = direct(model, solver="sparse")
+    # the sparse sweep, one worker killed in the middle: a grid of four blocks (direct.CONTINUATION_BLOCK_K
+    # K each at most), so that a block is still running when the first has finished (the default grid is
+    # two blocks now, which the two workers can finish together)
+    from flutterlab.flutter.direct import CONTINUATION_BLOCK_K
+
+    grid = np.geomspace(0.2, 3.0, 4 * CONTINUATION_BLOCK_K)
+    reference = direct(model, solver="sparse", K=grid)
+    assert len(reference.problem.blocks(grid)) == 4
     outcome = {}
 
     def solve():
         try:
-            outcome["result"] = direct(model, solver="sparse", client=client)
+            outcome["result"] = direct(model, solver="sparse", client=client, K=grid)
         except Exception as error:  # reported below, with the test's failure
             outcome["error"] = error
 
