@@ -142,4 +142,5 @@ def summary(table, record) -> dict:
             "memory_dofs": int(near["DOFs"]), "memory_MB": float(near["peak_rss_MB"]),
             "largest_dofs": int(largest["DOFs"]), "largest_MB": float(largest["peak_rss_MB"]),
             "largest_LUs": float(largest["LUs_per_K"]), "largest_lu_share": float(lu_share),
-            "commits": commits, "dates": (dates[0], dates[-1]), "machine": record["machine"]}
+            "commits": commits, "dates": (dates[0], dates[-1]), "machine": record["machine"],
+            "note": record.get("note", "")}

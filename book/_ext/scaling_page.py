@@ -87,7 +87,7 @@ class ScalingFacts(_Measured):
             f"{m['OPENBLAS_CORETYPE']}, OPENBLAS_NUM_THREADS {m['OPENBLAS_NUM_THREADS']}; Python {m['python']}, "
             f"numpy {m['numpy']}, scipy {m['scipy']}; commit {', '.join(f'`{c}`' for c in s['commits'])}, "
             f"{first[:16].replace('T', ' ')} to {last[:16].replace('T', ' ')} UTC. "
-            "Times are CPU seconds of the process (`time.process_time`): the machine was shared.",
+            f"Times are CPU seconds of the process (`time.process_time`). {s['note']}",
             f"- **Exponent**: the cost per K grows like DOFs^{s['exponent']:.2f} over the {s['sizes']} sizes "
             f"(least squares on log-log); target at most DOFs^{scaling.TARGET_EXPONENT}: "
             f"{met(s['exponent'] <= scaling.TARGET_EXPONENT)}.",
