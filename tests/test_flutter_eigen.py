@@ -65,17 +65,16 @@ def small_direct_problem():
     return problem
 
 
-@pytest.mark.parametrize("progress, terminal, chunk, K", [
-    (True, True, 1, [0.2, 0.5, 1.0]),  # a sweep on a terminal: the bar
-    (True, False, 1, [0.2, 0.5, 1.0]),  # stderr redirected to a file or a pipe (a log, CI): no bar
-    (False, True, 1, [0.2, 0.5, 1.0]),  # progress=False (the command's --quiet): no bar
-    (True, True, None, [0.5]),  # one block: nothing to show progress over
+@pytest.mark.parametrize("progress, terminal, chunk, K, shown", [
+    (True, True, 1, [0.2, 0.5, 1.0], True),  # a sweep on a terminal: the bar
+    (True, False, 1, [0.2, 0.5, 1.0], False),  # stderr redirected to a file or a pipe (a log, CI): no bar
+    (False, True, 1, [0.2, 0.5, 1.0], False),  # progress=False (the command's --quiet): no bar
+    (True, True, None, [0.5], False),  # one block: nothing to show progress over
 ])
 def test_direct_sweep_shows_a_progress_bar_only_over_several_blocks_on_a_terminal(
-        small_direct_problem, monkeypatch, progress, terminal, chunk, K):
+        small_direct_problem, monkeypatch, progress, terminal, chunk, K, shown):
     problem = small_direct_problem
     K = np.array(K)
-    shown = progress and terminal and len(problem.blocks(K) if chunk is None else K) > 1
     quiet = sweep(problem, K, chunk=chunk)
     stderr = _Terminal() if terminal else io.StringIO()
     monkeypatch.setattr(sys, "stderr", stderr)

@@ -25,6 +25,7 @@ from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
 from ..flutter.direct import direct
 from ..flutter.multimode import multimode
+from ..flutter.onset import UNRESOLVED_ONSET
 from ..flutter.result import limiting_branch
 from ..modes import Modes
 from .check import CSV_UNITS  # the units of the tables, shared with `flutterlab check`
@@ -238,7 +239,7 @@ def verdict(result) -> str:
     """The answer first, in one sentence of Markdown: the flutter speed, frequency and mode, or up to
     which speed no branch was found to flutter (every branch searched that far)."""
     c = result.critical
-    jumps = result.onsets[result.onsets["kind"] == "unresolved onset"] if len(result.onsets) else result.onsets
+    jumps = result.onsets[result.onsets["kind"] == UNRESOLVED_ONSET] if len(result.onsets) else result.onsets
     if len(jumps) and (c is None or jumps["U"].min() < c.U):
         jump = jumps.loc[jumps["U"].idxmin()]
         unresolved = (f"at about {jump['U']:.1f} m/s the branch of {mode_name(result, jump['mode'])} passes to an "
@@ -269,7 +270,7 @@ def mode_name(result, label) -> str:
 def describe_result(result, max_onsets: int = 6) -> list[str]:
     """Plain lines: the critical state (or the solver's message), the participating modes, the onsets."""
     c = result.critical
-    unresolved = len(result.onsets) and (result.onsets["kind"] == "unresolved onset").any()
+    unresolved = len(result.onsets) and (result.onsets["kind"] == UNRESOLVED_ONSET).any()
     if c is None and not unresolved:
         return [f"no flutter: {result.message}"]
     if c is None:

@@ -69,6 +69,8 @@ SIGMA_CONVERGED = 1e-9
 #: Brent's method brackets to K_TOLERANCE leaves |sigma| near |d sigma / dK| K_TOLERANCE, below 1e-9
 #: |lambda| on every model shipped; the jumps seen leave 1e-2.
 SIGMA_RESOLVED = 1e-6
+#: The kind of an onset that is such a jump (:func:`unresolved`): what the tables and the verdict look for.
+UNRESOLVED_ONSET = "unresolved onset"
 #: A Newton-continued eigenvector must correlate with the branch's by this much (MAC).
 NEWTON_MAC = 0.9
 #: Halvings of a continuation step before the continuation gives up.

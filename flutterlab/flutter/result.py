@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import linear_sum_assignment
 
+from .onset import UNRESOLVED_ONSET
 from .plots import plot_branches
 from .sensitivity import sensitivity as onset_sensitivity
 
@@ -318,7 +319,7 @@ def _no_flutter_verdict(where, ranges) -> str:
 def _unresolved_note(crossings, critical, named, B_ref) -> str:
     """Where the tracked damping turns positive by a jump between two roots (no onset is resolved
     there: :func:`.onset.unresolved`), below the critical speed or with none: the lowest such place."""
-    below = [c for c in crossings if c.kind == "unresolved onset" and (critical is None or c.U < critical.U)]
+    below = [c for c in crossings if c.kind == UNRESOLVED_ONSET and (critical is None or c.U < critical.U)]
     if not below:
         return ""
     c = min(below, key=lambda c: c.U)
