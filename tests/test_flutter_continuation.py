@@ -282,3 +282,36 @@ def test_the_onsets_agree_with_the_dense_solvers():
     assert sparse.onsets[columns].equals(dense.onsets[columns])
     np.testing.assert_allclose(sparse.onsets["U"], dense.onsets["U"], rtol=1e-10)
     np.testing.assert_allclose(sparse.onsets["omega"], dense.onsets["omega"], rtol=1e-10)
+
+
+def test_a_resolve_block_continues_from_the_solved_end_of_its_interval(problem):
+    """A re-solve's K subdivide an interval of the grid whose ends are solved: its block continues
+    from the lower end (an anchor) instead of searching its first K, and finds the same roots."""
+    grid = problem.solve(BLOCK[:2])  # the two ends of an interval, each solved cold
+    inside = np.geomspace(BLOCK[0], BLOCK[1], 5)[1:-1]
+    cold, cold_counts = problem.solve_block(inside)
+    anchors = problem.anchors(inside, grid)
+    assert np.array_equal(anchors.K, BLOCK[:1])
+    warm, counts = problem.solve_block(inside, anchors)
+    assert cold_counts["arpack"] == 1 and counts["arpack"] == 0 and counts["continued"] == len(inside)
+    np.testing.assert_allclose(warm.lam, cold.lam, rtol=1e-10, atol=0)
+    reference = arnoldi_roots(problem, inside)
+    for j in range(len(inside)):
+        np.testing.assert_allclose(warm.lam[j], reference[j][0], rtol=1e-10, atol=0)
+
+
+def test_each_subdivided_interval_of_a_resolve_block_starts_from_its_own_end(problem):
+    """A block joining the subdivisions of two intervals far apart continues each from the lower
+    end of its own interval, never across the gap (MAX_K_STEP), and only from the nearest end."""
+    grid = problem.solve(np.array([BLOCK[0], BLOCK[1], BLOCK[5], BLOCK[6]]))
+    block = np.concatenate([np.geomspace(BLOCK[0], BLOCK[1], 4)[1:-1], np.geomspace(BLOCK[5], BLOCK[6], 4)[1:-1]])
+    anchors = problem.anchors(block, grid)
+    assert np.array_equal(anchors.K, [BLOCK[0], BLOCK[5]])
+    warm, counts = problem.solve_block(block, anchors)
+    assert counts["arpack"] == 0
+    reference = arnoldi_roots(problem, block)
+    for j in range(len(block)):
+        np.testing.assert_allclose(warm.lam[j], reference[j][0], rtol=1e-10, atol=0)
+    # no anchor where the block's own K before is nearer, none below the lowest solved K
+    assert problem.anchors(np.array([BLOCK[0] / 2]), grid) is None
+    assert problem.anchors(np.geomspace(BLOCK[0], BLOCK[1], 4)[1:-1], grid).K.tolist() == [BLOCK[0]]

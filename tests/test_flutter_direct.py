@@ -316,7 +316,7 @@ def test_refinement_never_re_solves_the_whole_eigenproblem(monkeypatch):
     problem_class = sys.modules["flutterlab.flutter.direct"].DirectProblem
     solved = []
     original = problem_class.solve
-    monkeypatch.setattr(problem_class, "solve", lambda self, K: solved.extend(K) or original(self, K))
+    monkeypatch.setattr(problem_class, "solve", lambda self, K, anchors=None: solved.extend(K) or original(self, K, anchors))
     grid = np.geomspace(0.4, 2.0, 9)
     result = direct(cantilever(8), K=grid)
     assert len(result.onsets) >= 1

@@ -137,3 +137,17 @@ def test_a_real_sparse_matrix_times_a_complex_block_is_scipys_product_bit_for_bi
     for matrix in problem.pencil.coefficients(0.7)[0]:  # Mt complex, C and K_s real
         for stored in (matrix.tocsc(), matrix.tocsr()):
             assert np.array_equal(times(stored, X), stored @ X)
+
+
+def test_a_resolve_block_starts_warm_from_the_solved_end_of_its_interval():
+    """A re-solve block's first K starts from the roots at the solved end of its interval (an
+    anchor, :meth:`DirectProblem.anchors`), as the block's later K start from the K before: the
+    same roots as a cold start, in fewer expansions."""
+    problem = direct_problem(cantilever(30), damping=0.005, solver="sparse")[0]
+    grid = problem.solve(GRID[:2])
+    inside = np.geomspace(GRID[0], GRID[1], 4)[1:2]
+    cold, cold_counts = problem.solve_block(inside)
+    warm, counts = problem.solve_block(inside, problem.anchors(inside, grid))
+    assert cold_counts["projected"] == counts["projected"] == 1
+    assert counts["expansions"] < cold_counts["expansions"]
+    assert _relative_gap(warm, cold).max() < ACCURACY

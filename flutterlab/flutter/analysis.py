@@ -97,7 +97,7 @@ def solve_grid(problem, K, refine_grid: bool, pool=None):
         solved, eigen = [eigen], None
 
         def solve_at(K_new):
-            solved[0] = type(solved[0]).concatenate([solved[0], sweep(problem, K_new, pool=pool)])
+            solved[0] = type(solved[0]).concatenate([solved[0], sweep(problem, K_new, pool=pool, known=solved[0])])
             return _clean(track(solved[0]))
 
         tracked = grids.refine_where_uncertain(tracked, solve_at)

@@ -147,6 +147,22 @@ def match_cost(lam, X, lam_p, shapes_p) -> np.ndarray:
     return (1.0 - mac) + np.abs(lam_p - lam) / np.abs(lam_p)
 
 
+def _anchor_state(anchors, after, K):
+    """The state :meth:`ContinuationStrategy.continued` starts from at an anchor in ``(after, K)``
+    (the last one), as at a K of the block solved by Arnoldi (no slope yet); None if none."""
+    if anchors is None:
+        return None
+    eigen, lam_p, shapes_p = anchors
+    inside = np.flatnonzero((eigen.K > after) & (eigen.K < K))
+    if not inside.size:
+        return None
+    a = int(inside[-1])
+    lam, X = eigen.lam[a], eigen.vectors[a]
+    return {"K": float(eigen.K[a]), "lam": lam, "X": X, "lam_p": lam_p[a], "shapes_p": shapes_p[a],
+            "drift": lam - lam_p[a], "order": None, "cost": match_cost(lam, X, lam_p[a], shapes_p[a]),
+            "slope": None, "turn": None}
+
+
 class PencilNewton:
     """Newton's method on one eigenpair of ``T(lambda) = lambda^2 Mt + lambda C + K_s`` at one K,
     assembled from the pencil's value arrays (:class:`.sparse.SparsePencil`).
@@ -320,14 +336,22 @@ class ContinuationStrategy:
         self.pencil, self.arnoldi, self.vector_dtype = pencil, arnoldi, vector_dtype
         self.others = arnoldi._other_roots
 
-    def solve(self, K, lam_p, shapes_p, counts):
+    def solve(self, K, lam_p, shapes_p, counts, anchors=None):
         """``[(lam, X, error)]`` per K of the block (``lam_p`` (nK, n_b), ``shapes_p`` (nK, n, n_b));
         ``counts["continued"]`` and ``["arpack"]`` say how each K was solved, ``failures`` why
         each K after the first that went to Arnoldi did (a K more than MAX_K_STEP from the one
-        before goes there without trying)."""
+        before goes there without trying).
+
+        ``anchors``: ``(Eigen, lam_p, shapes_p)``, roots solved before at K outside the block (an
+        :class:`.eigen.Eigen`, sorted by K, columns in branch order) and their predictions
+        (:meth:`.direct.DirectProblem.anchors`).  A K with an anchor between it and the block's K
+        before (or before the block's first K) continues from the anchor, nearer than that K."""
         parts, previous = [], None
         self.failures = []
         for j, k in enumerate(K):
+            anchor = _anchor_state(anchors, -np.inf if previous is None else previous["K"], float(k))
+            if anchor is not None:
+                previous = anchor
             found = None
             if previous is not None and abs(k - previous["K"]) <= MAX_K_STEP * previous["K"]:
                 found = self.continued(float(k), lam_p[j], shapes_p[j], previous)

@@ -169,11 +169,34 @@ class DirectProblem:
         """Sparse ``(M + A_ae(K), C, K_s)`` at one K (Newton, left eigenvectors)."""
         return self.pencil.coefficients(float(K))[0]
 
-    def solve(self, K) -> Eigen:
+    def solve(self, K, anchors=None) -> Eigen:
         """The followed branches' roots at each K of the block (:func:`.eigen.sweep` calls it)."""
-        eigen, counts = self.solve_block(K)
+        eigen, counts = self.solve_block(K, anchors)
         self.add_counts(counts)
         return eigen
+
+    def anchors(self, block, known) -> Eigen | None:
+        """The roots already solved (``known``, an :class:`.eigen.Eigen` of earlier sweeps) that the
+        sparse solver's block continues from: for each K of the block the nearest solved K below it,
+        where that lies nearer than the block's own K before (or the block has none).  A re-solve's K
+        subdivide intervals of the grid whose ends are solved: its first K, and the first of each
+        further subdivision, then start from the interval's end (a Newton continuation or a warm
+        projected start) instead of a cold Arnoldi search or projected start.  None where there is
+        none, and for the dense solver, which needs no start."""
+        if known is None or self.solver != "sparse" or not len(known.K):
+            return None
+        block = np.asarray(block, dtype=float)
+        order = np.argsort(known.K, kind="stable")
+        solved = known.K[order]
+        chosen = []
+        for j, k in enumerate(block):
+            below = int(np.searchsorted(solved, k, side="left")) - 1
+            if below >= 0 and (j == 0 or solved[below] > block[j - 1]):
+                chosen.append(int(order[below]))
+        if not chosen:
+            return None
+        chosen = sorted(set(chosen), key=lambda i: known.K[i])
+        return known.take(np.array(chosen))
 
     def add_counts(self, counts):
         for name, count in counts.items():
@@ -201,11 +224,13 @@ class DirectProblem:
             count = max(-(-len(K) // min(self.chunk, BLOCK_K)), min(len(K), MIN_BLOCKS))
         return list(np.array_split(K, count))
 
-    def solve_block(self, K) -> tuple[Eigen, dict]:
+    def solve_block(self, K, anchors=None) -> tuple[Eigen, dict]:
         """``(Eigen, counts)``: the followed roots at each K of the block, and how they were solved.
 
-        Depends on nothing but the problem and the block (the problem is not changed), so it runs
-        on any worker: each K of the sparse solver's block is warm-started from the one before it.
+        Depends on nothing but the problem, the block and its ``anchors`` (:meth:`anchors`: roots
+        solved before, which travel with the block; the problem is not changed), so it runs on any
+        worker: each K of the sparse solver's block is warm-started from the one before it, or from
+        an anchor between the two.
         """
         K = np.asarray(K, dtype=float)
         lam_p, y_p = self.predictor.predict(K)
@@ -214,11 +239,15 @@ class DirectProblem:
             return self.dense.solve(K, lam_p, self.predictor.shapes_of(y_p)), counts
         if self.continuing:
             shapes = np.stack([self.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(K))])
-            parts = self.continuation.solve(K, lam_p, shapes, counts)
+            parts = self.continuation.solve(K, lam_p, shapes, counts, self._predicted_anchors(anchors))
             return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
                          np.stack([p[2] for p in parts])), counts
-        parts, warm = [], None
+        parts, warm, solved_K = [], None, -np.inf
         for j, k in enumerate(K):
+            anchor = _anchor_between(anchors, solved_K, k)
+            if anchor is not None:
+                warm = np.asarray(anchors.vectors[anchor], dtype=complex)
+            solved_K = k
             found = self.projected.solve(k, lam_p[j], y_p[j], warm) if self.projecting else None
             if found is None:  # a small model, or the projection did not converge
                 counts["arpack"] += 1
@@ -231,6 +260,22 @@ class DirectProblem:
             parts.append(found)
         return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
                      np.stack([p[2] for p in parts])), counts
+
+    def _predicted_anchors(self, anchors):
+        """The anchors with their predictions, as :meth:`.continuation.ContinuationStrategy.solve` takes them."""
+        if anchors is None:
+            return None
+        lam_p, y_p = self.predictor.predict(anchors.K)
+        shapes = np.stack([self.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(anchors.K))])
+        return anchors, lam_p, shapes
+
+
+def _anchor_between(anchors, after, k):
+    """The index of the last anchor in ``(after, k)`` (the K solved before and the K to solve), or None."""
+    if anchors is None:
+        return None
+    inside = np.flatnonzero((anchors.K > after) & (anchors.K < k))
+    return int(inside[-1]) if inside.size else None
 
 
 def _rayleigh(damping, n_modes_for_damping, modes):

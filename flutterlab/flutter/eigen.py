@@ -165,11 +165,12 @@ def _progress(blocks, problem):
             bar.update(len(block))
 
 
-def _solve_block(problem, block):
-    return problem.solve_block(block)
+def _solve_block(problem, task):
+    block, anchors = task
+    return problem.solve_block(block, anchors)
 
 
-def sweep(problem, K, chunk=None, pool=None) -> Eigen:
+def sweep(problem, K, chunk=None, pool=None, known=None) -> Eigen:
     """The K loop: solve Eq. (14) for each block of K.
 
     A problem with a ``solve(K_block) -> Eigen`` method (the direct problem, dense or sparse)
@@ -180,10 +181,15 @@ def sweep(problem, K, chunk=None, pool=None) -> Eigen:
     ``pool`` (a :class:`flutterlab.cluster.Pool` holding ``problem``): a problem with
     ``blocks(K)`` and ``solve_block(K_block) -> (Eigen, counts)`` (the direct one) has its
     blocks solved as the pool's tasks, on a cluster's workers, and gets their counts.
+
+    ``known``: the roots of earlier sweeps (an :class:`Eigen`), which the direct problem's blocks may
+    continue from (``problem.anchors(block, known)``: they travel with the block, serially as on a
+    cluster, so that a block's roots are the same wherever it runs).
     """
     K = np.asarray(K, dtype=float)
     if pool is not None and hasattr(problem, "solve_block"):
-        solved = pool.map(_solve_block, problem.blocks(K), name="flutterlab-sweep")
+        tasks = [(block, _anchors(problem, block, known)) for block in problem.blocks(K)]
+        solved = pool.map(_solve_block, tasks, name="flutterlab-sweep")
         for _, counts in solved:
             problem.add_counts(counts)
         parts = [eigen for eigen, _ in solved]
@@ -196,13 +202,17 @@ def sweep(problem, K, chunk=None, pool=None) -> Eigen:
     parts = []
     for block in _progress(blocks, problem):
         if hasattr(problem, "solve"):
-            parts.append(problem.solve(block))
+            parts.append(problem.solve(block, _anchors(problem, block, known)))
             continue
         mass = problem.mass_stack(block)
         lam, vec = solve_companion(mass, problem.damping, problem.stiffness,
                                    getattr(problem, "n_branches", None))
         parts.append(Eigen(block, lam, vec, dense_errors(mass, problem.damping, problem.stiffness, lam, vec)))
     return Eigen.concatenate(parts) if len(parts) != 1 else parts[0]
+
+
+def _anchors(problem, block, known):
+    return problem.anchors(block, known) if known is not None and hasattr(problem, "anchors") else None
 
 
 def problem_matrices(problem, K: float):
