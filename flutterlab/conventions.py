@@ -71,6 +71,12 @@ def _unit(vector, what: str, where: str) -> np.ndarray:
     return vector / norm
 
 
+def _cross(a, b) -> np.ndarray:
+    """``a x b`` of two 3-vectors: numpy's formula, without ``np.cross``'s axis handling (a model's
+    set-up calls it a few times per deck element: 0.58 of 1.8 s at 7,834 DOFs)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def section_directions(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck element"):
     """Unit vectors ``(d_h, d_p, d_alpha)`` of a deck strip, in global axes.
 
@@ -92,7 +98,7 @@ def section_directions(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck elemen
             f"{where}: the upward reference {tuple(u)} lies in the plane of the deck axis and the wind"
         )
     d_up = u_perp / np.linalg.norm(u_perp)
-    return -d_up, d_p, np.cross(d_up, d_p)
+    return -d_up, d_p, _cross(d_up, d_p)
 
 
 def section_motion_matrix(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck element") -> np.ndarray:
@@ -107,9 +113,9 @@ def section_motion_matrix(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck ele
     for node in range(2):
         row, col = 5 * node, 6 * node
         T[row + 0, col:col + 3] = d_h
-        T[row + 1, col + 3:col + 6] = np.cross(e_x, d_h)
+        T[row + 1, col + 3:col + 6] = _cross(e_x, d_h)
         T[row + 2, col:col + 3] = d_p
-        T[row + 3, col + 3:col + 6] = np.cross(e_x, d_p)
+        T[row + 3, col + 3:col + 6] = _cross(e_x, d_p)
         T[row + 4, col + 3:col + 6] = d_alpha
     return T
 

@@ -111,3 +111,11 @@ def test_bad_geometry_names_the_element(axis, wind, up, message):
         section_directions(axis, wind, up, where="element 7")
     assert "element 7" in str(info.value)
     assert isinstance(info.value, FlutterlabError) and isinstance(info.value, ValueError)
+
+
+def test_the_cross_product_of_the_section_axes_is_numpys_bit_for_bit():
+    from flutterlab.conventions import _cross
+
+    rng = np.random.default_rng(7)
+    for a, b in rng.standard_normal((200, 2, 3)):
+        assert np.array_equal(_cross(a, b), np.cross(a, b))
