@@ -154,6 +154,16 @@ class DirectProblem:
             self.mass, self.damping, self.stiffness = self.dense.mass, self.dense.damping, self.dense.stiffness
             self.chunk = self.dense.chunk
 
+    def __getstate__(self):
+        """What a cluster's workers get (:class:`flutterlab.cluster.Pool` scatters the problem): all but
+        the assembly, which only the caller reads (naming the branches, participation).  The
+        pencil, the predictor and the strategies hold what the solves need.  Measured on the
+        7,834-DOF multi-pylon bridge: scattering the problem to two workers took 0.52-0.91 s with
+        the assembly (12 of its 25 MB, in many small objects), 0.04 s without."""
+        state = self.__dict__.copy()
+        state["asm"] = None
+        return state
+
     def weights(self, K):
         return np.concatenate([t.weights(K, self.B_ref) for t in self.terms], axis=-1)
 
