@@ -92,6 +92,13 @@ def dask_client(client=None, n_workers=None, default="serial", where="flutterlab
     yield client
 
 
+#: What every worker of :func:`local_cluster` imports as it starts (``dask worker --preload ...`` on a
+#: cluster of your own): unpickling the first problem otherwise imports numpy, scipy, pandas and
+#: flutterlab inside the first analysis (1.4 s of the first scatter to two workers, measured on the
+#: 7,834-DOF bridge, against 0.04 s for the problem itself).
+PRELOAD = ("flutterlab.flutter.direct",)
+
+
 def local_cluster(n_workers=None, **options):
     """A ``distributed.LocalCluster`` of ``n_workers`` single-threaded worker processes (None: one per core)
     whose allocator is set as :data:`WORKER_MALLOC` says; ``options`` go to ``LocalCluster``."""
@@ -101,8 +108,9 @@ def local_cluster(n_workers=None, **options):
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **WORKER_MALLOC}
     # no dashboard; the scheduler's HTTP server (health checks) on a free port of the loopback, not on
     # 8787, which a second cluster on the machine would find taken
+    # each worker imports the solvers as it starts (PRELOAD), not inside the first analysis
     settings = {"n_workers": n_workers, "threads_per_worker": 1, "processes": True, "dashboard_address": None,
-                "scheduler_kwargs": {"dashboard_address": "127.0.0.1:0"}, **options}
+                "scheduler_kwargs": {"dashboard_address": "127.0.0.1:0"}, "preload": list(PRELOAD), **options}
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
         return LocalCluster(**settings)
 
