@@ -153,10 +153,9 @@ def _anchor_state(anchors, after, K):
     if anchors is None:
         return None
     eigen, lam_p, shapes_p = anchors
-    inside = np.flatnonzero((eigen.K > after) & (eigen.K < K))
-    if not inside.size:
+    a = eigen.last_between(after, K)
+    if a is None:
         return None
-    a = int(inside[-1])
     lam, X = eigen.lam[a], eigen.vectors[a]
     return {"K": float(eigen.K[a]), "lam": lam, "X": X, "lam_p": lam_p[a], "shapes_p": shapes_p[a],
             "drift": lam - lam_p[a], "order": None, "cost": match_cost(lam, X, lam_p[a], shapes_p[a]),

@@ -254,7 +254,7 @@ class DirectProblem:
                          np.stack([p[2] for p in parts])), counts
         parts, warm, solved_K = [], None, -np.inf
         for j, k in enumerate(K):
-            anchor = _anchor_between(anchors, solved_K, k)
+            anchor = None if anchors is None else anchors.last_between(solved_K, k)
             if anchor is not None:
                 warm = np.asarray(anchors.vectors[anchor], dtype=complex)
             solved_K = k
@@ -278,14 +278,6 @@ class DirectProblem:
         lam_p, y_p = self.predictor.predict(anchors.K)
         shapes = np.stack([self.predictor.shapes_of(y_p[j:j + 1])[0] for j in range(len(anchors.K))])
         return anchors, lam_p, shapes
-
-
-def _anchor_between(anchors, after, k):
-    """The index of the last anchor in ``(after, k)`` (the K solved before and the K to solve), or None."""
-    if anchors is None:
-        return None
-    inside = np.flatnonzero((anchors.K > after) & (anchors.K < k))
-    return int(inside[-1]) if inside.size else None
 
 
 def _rayleigh(damping, n_modes_for_damping, modes):

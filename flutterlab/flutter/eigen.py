@@ -75,6 +75,12 @@ class Eigen:
         if self.error is None:
             self.error = np.zeros(self.lam.shape)
 
+    def last_between(self, after: float, K: float) -> int | None:
+        """The index of the last of these K (sorted) strictly between ``after`` and ``K``, or None:
+        the anchor a block's K continues from (:meth:`.direct.DirectProblem.anchors`)."""
+        inside = np.flatnonzero((self.K > after) & (self.K < K))
+        return int(inside[-1]) if inside.size else None
+
     def take(self, index) -> "Eigen":
         return Eigen(self.K[index], self.lam[index], self.vectors[index], self.error[index])
 
