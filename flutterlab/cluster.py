@@ -148,18 +148,24 @@ class Pool:
         """``[function(shared, item) for item in items]``; on a cluster one task per item, its key
         ``name-<call>-<index>`` (what a dashboard or a test watching the scheduler sees).
 
-        ``spread``: the items are scattered over the workers first (round robin), and each task runs
-        where its item is.  For items of megabytes (a branch's vectors at every K): sent inside
-        their tasks, the four continuation tasks of the 7,834-DOF bridge all ran on one worker, one
-        after the other, while the other worker waited."""
+        ``spread``: the tasks are placed on the workers round robin (a loose restriction: a task
+        whose worker is gone runs on another).  For items of megabytes (a branch's vectors at every
+        K): left to the scheduler, the four continuation tasks of the 7,834-DOF bridge all ran on one
+        worker, one after the other, while the other worker waited.  The items still travel inside
+        their tasks: scattered to one worker each (as they were), an item was lost with its worker,
+        and Dask cancelled its task ("lost dependencies") instead of running it elsewhere."""
         items = list(items)
         if self.client is None:
             return [function(self.shared, item) for item in items]
         call = uuid.uuid4().hex[:12]
+        keys = [f"{name}-{call}-{i}" for i in range(len(items))]
         if spread:
-            items = self.client.scatter(items, hash=False)
-        futures = self.client.map(_apply, [function] * len(items), [self._future] * len(items), items,
-                                  key=[f"{name}-{call}-{i}" for i in range(len(items))])
+            workers = sorted(self.client.nthreads())
+            futures = [self.client.submit(_apply, function, self._future, item, key=key,
+                                          workers=[workers[i % len(workers)]], allow_other_workers=True)
+                       for i, (item, key) in enumerate(zip(items, keys))]
+        else:
+            futures = self.client.map(_apply, [function] * len(items), [self._future] * len(items), items, key=keys)
         return self.client.gather(futures)
 
     def release(self):

@@ -6,6 +6,7 @@ they pass offline and under ``unshare -n``.  The real-cluster test starts ``dask
 work and checks the result is complete and the serial one; it is skipped where loopback is down.
 """
 
+import operator
 import os
 import socket
 import subprocess
@@ -207,6 +208,12 @@ def real_cluster(tmp_path):
         log.close()
 
 
+def _log_tail(tmp_path, lines=40) -> str:
+    """The end of the cluster's log (scheduler and workers), for a failure's message."""
+    log = tmp_path / "cluster.log"
+    return "\n".join(log.read_text().splitlines()[-lines:]) if log.exists() else ""
+
+
 def _kill_a_busy_worker(client, workers, prefix, timeout=60.0):
     """Once a first task named ``prefix...`` has finished, kill a worker that is running another."""
     deadline = time.monotonic() + timeout
@@ -220,7 +227,7 @@ def _kill_a_busy_worker(client, workers, prefix, timeout=60.0):
     return None
 
 
-def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, real_cluster):
+def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, real_cluster, tmp_path):
     client, workers = real_cluster
     # a direct sweep, dense, on both workers
     assert_same_result(direct(model, solver="dense"), direct(model, solver="dense", client=client))
@@ -252,10 +259,34 @@ def test_a_real_cluster_with_a_killed_worker_gives_the_serial_results(model, rea
     killed = _kill_a_busy_worker(client, workers, "flutterlab-sweep")
     thread.join(timeout=120)
     assert not thread.is_alive(), "the sweep did not finish within 120 s of the kill"
-    assert "error" not in outcome, repr(outcome.get("error"))
+    assert "error" not in outcome, f"{outcome.get('error')!r}: {outcome.get('error')}\n" + _log_tail(tmp_path)
     assert killed is not None, "no task was running when the first one finished"
     assert workers[killed].poll() is not None and len(client.nthreads()) == 1
     assert_same_result(reference, outcome["result"])  # complete: Dask re-ran the lost block elsewhere
+
+
+def test_spread_tasks_whose_worker_dies_run_on_another(real_cluster, tmp_path):
+    """Pool.map(spread=True) places its tasks round robin (the continuation points): a worker that dies
+    with tasks placed on it leaves them to the other, with their items.  (Scattered to one worker each,
+    as they were, the items were lost with it and Dask cancelled their tasks: CI saw it once, when the
+    killed-worker test's kill landed after the continuation's scatter.)"""
+    client, workers = real_cluster
+    pool = cluster.Pool(client, time.sleep)  # each task: operator.call(time.sleep, seconds)
+    outcome = {}
+
+    def run():
+        try:
+            outcome["result"] = pool.map(operator.call, [0.5] * 6, name="flutterlab-spread", spread=True)
+        except Exception as error:  # reported below
+            outcome["error"] = error
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    killed = _kill_a_busy_worker(client, workers, "flutterlab-spread")
+    thread.join(timeout=60)
+    assert killed is not None and not thread.is_alive()
+    assert "error" not in outcome, f"{outcome.get('error')!r}: {outcome.get('error')}\n" + _log_tail(tmp_path)
+    assert outcome["result"] == [None] * 6 and len(client.nthreads()) == 1
 
 
 def test_the_local_cluster_s_workers_keep_glibc_s_mmap_threshold_off_small_arrays():
