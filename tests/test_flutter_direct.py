@@ -409,3 +409,43 @@ def test_a_double_natural_frequency_keeps_both_its_branches():
     np.testing.assert_allclose(roots[1]["omega"], roots[0]["omega"], rtol=1e-7)
     np.testing.assert_allclose(roots[1]["sigma"], roots[0]["sigma"], rtol=1e-7, atol=1e-7 * omega.max())
     assert roots[1]["mode"].tolist() == roots[0]["mode"].tolist()
+
+
+def test_a_poor_prediction_is_not_taken_for_a_missed_root(monkeypatch):
+    """The other side of _recover_missed: a branch whose chosen root correlates below MISSED_MAC with
+    its prediction gets a search of its own, and when that search finds only another branch's root
+    with the same vector (a poor prediction, not a missed double root), the assignment's choice
+    stands.  Made by giving branch b the prediction of branch a: b's own search lands on a's root."""
+    import sys
+
+    from flutterlab.flutter.direct import direct_problem
+
+    arnoldi_module = sys.modules["flutterlab.flutter.arnoldi"]
+    problem = direct_problem(read_model(MODEL.parent / "three_span_cable_stayed.json"), damping=0.005,
+                             solver="sparse")[0]
+    k = 1.0
+    lam_p, y_p = problem.predictor.predict(np.array([k]))
+    shapes = problem.predictor.shapes_of(y_p)[0]
+    lam, X, _ = problem.arnoldi.solve(k, lam_p[0], shapes)
+    unit = shapes / np.linalg.norm(shapes, axis=0)
+    correlation = np.abs(unit.conj().T @ X) ** 2  # [prediction, root]
+    assert np.all(np.diag(correlation) >= arnoldi_module.MISSED_MAC)  # nothing missed as solved
+    a, b = next((a, b) for a in range(len(lam)) for b in range(len(lam))
+                if a != b and correlation[a, b] < arnoldi_module.MISSED_MAC)
+    lam_p_b, shapes_b = lam_p[0].copy(), shapes.copy()
+    lam_p_b[b], shapes_b[:, b] = lam_p_b[a], shapes_b[:, a]
+    searches = []
+    original = arnoldi_module.shift_invert
+
+    def spy(pencil, K, shift, count, v0=None):
+        found = original(pencil, K, shift, count, v0)
+        searches.append(found)
+        return found
+
+    monkeypatch.setattr(arnoldi_module, "shift_invert", spy)
+    lam_out, X_out = problem.arnoldi._recover_missed(k, lam_p_b, shapes_b, lam, X)
+    assert len(searches) == 1  # branch b's own search, and no other
+    own = searches[0]
+    assert np.min(np.abs(own.lam - lam[a])) <= 1e-7 * abs(lam[a])  # it found a's root
+    np.testing.assert_array_equal(lam_out, lam)
+    np.testing.assert_array_equal(X_out, X)
