@@ -322,6 +322,18 @@ class PencilNewton:
             previous = step
 
 
+def polished_pair(newton, lam, x, mats, norms):
+    """:func:`.eigen.newton_eigenpair`'s refinement of ``(lam, x)`` with a :class:`PencilNewton` (made with
+    SuperLU's own ordering, ``options={}``): its iteration limit, the factorization kept while the steps
+    shrink tenfold (``reuse``), and the same residual check.  ``(lam, x)`` or None.  The continued
+    roots' polish (:meth:`ContinuationStrategy.polisher`) and the refinement of the crossings
+    (:func:`.onset._pencil_newton`) both use it."""
+    pair = newton.solve(lam, x, iterations=POLISH_ITERATIONS, reuse=True)
+    if pair is None or not backward_error(mats, norms, np.array([pair[0]]), pair[1][:, None])[0] <= RESIDUAL_TOLERANCE:
+        return None
+    return pair[:2]
+
+
 class ContinuationStrategy:
     """The followed roots at each K of a block: Newton from the K before, Arnoldi where unsafe.
 
@@ -462,11 +474,7 @@ class ContinuationStrategy:
         def polish(lam, x):
             if not newton:
                 newton.append(PencilNewton(self.pencil, mass_values, options={}))
-            pair = newton[0].solve(lam, x, iterations=POLISH_ITERATIONS, reuse=True)
-            if pair is None or not backward_error(mats, norms, np.array([pair[0]]), pair[1][:, None])[0] \
-                    <= RESIDUAL_TOLERANCE:
-                return None
-            return pair[:2]
+            return polished_pair(newton[0], lam, x, mats, norms)
 
         return polish
 

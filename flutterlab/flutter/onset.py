@@ -48,9 +48,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .continuation import PencilNewton
-from .eigen import NEWTON_ITERATIONS, newton_eigenpair, pair_error, problem_matrices
-from .sparse import RESIDUAL_TOLERANCE, backward_error
+from .continuation import PencilNewton, polished_pair
+from .eigen import newton_eigenpair, pair_error, problem_matrices
 from .tracking import Tracked, mac_matrix
 
 #: Tolerance of the refined reduced frequency (absolute, in K) of Brent's method (the fallback).
@@ -150,13 +149,8 @@ def _pencil_newton(problem, K, lam_guess, reference):
     pencil = problem.pencil
     mass_values = pencil.mass_values(float(K))
     newton = PencilNewton(pencil, mass_values, options={})  # SuperLU's ordering and equilibration
-    pair = newton.solve(lam_guess, reference, iterations=NEWTON_ITERATIONS, reuse=True)
-    if pair is None:
-        return None, newton
     mats, norms = pencil.coefficients(float(K), mass_values)
-    if not backward_error(mats, norms, np.array([pair[0]]), pair[1][:, None])[0] <= RESIDUAL_TOLERANCE:
-        return None, newton
-    return pair[:2], newton
+    return polished_pair(newton, lam_guess, reference, mats, norms), newton
 
 
 def _newton_on_branch(problem, K, lam_guess, reference, with_solver=False):
