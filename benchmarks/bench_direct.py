@@ -129,10 +129,10 @@ def one(kind: str, size: int, solver: str, grid=None) -> dict:
     solved = {"K": 0, "wall": 0.0, "cpu": 0.0, "LUs": 0, "tracking": 0.0, "parts": dict.fromkeys(PARTS, 0.0)}
     original, track = module.DirectProblem.solve, analysis.track
 
-    def timed(self, K):
+    def timed(self, K, *args, **kwargs):
         before, lus = dict(timers.seconds), timers.factorizations
         start, cpu = time.perf_counter(), time.process_time()
-        out = original(self, K)
+        out = original(self, K, *args, **kwargs)
         solved["wall"] += time.perf_counter() - start
         solved["cpu"] += time.process_time() - cpu
         solved["K"] += len(K)
@@ -149,7 +149,18 @@ def one(kind: str, size: int, solver: str, grid=None) -> dict:
         finally:
             solved["tracking"] += time.process_time() - cpu
 
-    module.DirectProblem.solve, analysis.track = timed, timed_track
+    # where the sweep searched by shift-invert Arnoldi: on a projected model, the K whose projection did
+    # not converge (each costs its projected iterations and then the search); on a small model, each
+    # block's first K and the continuation's fallbacks
+    arnoldi_strategy = sys.modules["flutterlab.flutter.arnoldi"].ArnoldiStrategy
+    searched = arnoldi_strategy.solve
+
+    def logged_search(self, K, *args, **kwargs):
+        solved["arnoldi_K"].append(float(K))
+        return searched(self, K, *args, **kwargs)
+
+    solved["arnoldi_K"] = []
+    module.DirectProblem.solve, analysis.track, arnoldi_strategy.solve = timed, timed_track, logged_search
     start, cpu = time.perf_counter(), time.process_time()
     result = direct(model, damping=damping_of(kind), solver=solver, K=grid, progress=False)
     total, total_cpu = time.perf_counter() - start, time.process_time() - cpu
@@ -172,6 +183,7 @@ def one(kind: str, size: int, solver: str, grid=None) -> dict:
                    for row in onsets.to_dict("records")],
         "message": result.message,
         "paths": result.problem.counts,
+        "arnoldi_K": sorted(solved["arnoldi_K"]),
     }
 
 
@@ -380,12 +392,13 @@ def scaling(pylons):
             onsets = pd.concat([old[old["DOFs"] != r["n"]], onsets], ignore_index=True)
         onsets.sort_values(["DOFs", "U"]).to_csv(path, index=False, float_format="%.15g")
         record_provenance(RESULTS / "direct_scaling.json", f"multi-pylon {n_pylons} ({r['n']} DOFs)",
-                          {"commit": version, "date": stamp,
+                          {"commit": version, "date": stamp, "arnoldi_K": r["arnoldi_K"],
                            "command": "OPENBLAS_NUM_THREADS=" + machine()["OPENBLAS_NUM_THREADS"]
                            + " .venv/bin/python benchmarks/bench_direct.py --scaling " + str(n_pylons)})
         print(f"multi-pylon {n_pylons:>2} pylons, {r['n']:>6} DOFs: {r['n_K']} K, {r['per_K']:.3f} CPU s/K "
               f"({r['LUs_per_K']:.1f} LUs), floor {r['floor']:.4f} s ({r['per_K'] / r['floor']:.0f}x), "
-              f"total {r['total']:.0f} s, peak {r['peak_MB']:.0f} MB, U_f {r['U']}", flush=True)
+              f"total {r['total']:.0f} s, peak {r['peak_MB']:.0f} MB, U_f {r['U']}, "
+              f"Arnoldi at K = {', '.join(f'{k:.4g}' for k in r['arnoldi_K']) or 'none'}", flush=True)
     family = table[table["kind"] == "multi-pylon"]
     if len(family) >= 2:
         slope = np.polyfit(np.log(family["DOFs"]), np.log(family["cpu_per_K_s"]), 1)[0]
