@@ -51,9 +51,11 @@ def provenance(path: Path = PROVENANCE) -> dict:
     return json.loads(path.read_text())
 
 
-def exponent(table) -> float:
-    """The exponent a of cost per K ~ DOFs^a, least squares on log-log over the rows."""
-    return float(np.polyfit(np.log(table["DOFs"]), np.log(table["cpu_per_K_s"]), 1)[0])
+def exponent(table, values=None) -> float:
+    """The exponent a of ``values`` ~ DOFs^a (default the cost per K), least squares on log-log over
+    the rows.  Linear in the logarithms: the exponent of a product is the sum of its factors'."""
+    values = table["cpu_per_K_s"] if values is None else values
+    return float(np.polyfit(np.log(table["DOFs"]), np.log(values), 1)[0])
 
 
 def figure(table):
@@ -137,7 +139,12 @@ def summary(table, record) -> dict:
     dates = sorted(run["date"] for run in record["runs"].values())
     largest = table.iloc[-1]
     lu_share = (largest["factorization_s"] + largest["lu_solves_s"]) / largest["cpu_per_K_s"]
+    # the cost per K is (LUs per K) x (cost per LU, everything else in the K included): which one grows
     return {"exponent": exponent(table), "sizes": len(table),
+            "LU_exponent": exponent(table, table["LUs_per_K"]),
+            "per_LU_exponent": exponent(table, table["cpu_per_K_s"] / table["LUs_per_K"]),
+            "floor_exponent": exponent(table, table["floor_s"]),
+            "LUs_range": (float(table["LUs_per_K"].min()), float(table["LUs_per_K"].max())),
             "ratio_min": float(table["ratio_to_floor"].min()), "ratio_max": float(table["ratio_to_floor"].max()),
             "memory_dofs": int(near["DOFs"]), "memory_MB": float(near["peak_rss_MB"]),
             "largest_dofs": int(largest["DOFs"]), "largest_MB": float(largest["peak_rss_MB"]),

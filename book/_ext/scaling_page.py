@@ -90,7 +90,11 @@ class ScalingFacts(_Measured):
             f"Times are CPU seconds of the process (`time.process_time`). {s['note']}",
             f"- **Exponent**: the cost per K grows like DOFs^{s['exponent']:.2f} over the {s['sizes']} sizes "
             f"(least squares on log-log); target at most DOFs^{scaling.TARGET_EXPONENT}: "
-            f"{met(s['exponent'] <= scaling.TARGET_EXPONENT)}.",
+            f"{met(s['exponent'] <= scaling.TARGET_EXPONENT)}. It is the product of two factors: the sparse "
+            f"LUs per K, {s['LUs_range'][0]:.0f} to {s['LUs_range'][1]:.0f} (DOFs^{s['LU_exponent']:.2f}: the "
+            f"longer bridges' roots take more expansions to converge), and the cost per LU with everything "
+            f"else a K does (DOFs^{s['per_LU_exponent']:.2f}; the floor itself grows like "
+            f"DOFs^{s['floor_exponent']:.2f}).",
             f"- **Against the floor** (one sparse LU of T(s) and one solve, measured in the same run): a K costs "
             f"{s['ratio_min']:.0f} to {s['ratio_max']:.0f} floors; target under {scaling.TARGET_FLOORS:.0f}: "
             f"{met(s['ratio_max'] < scaling.TARGET_FLOORS)}.",
