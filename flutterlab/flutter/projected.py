@@ -118,19 +118,31 @@ class Projection:
     dense ``(A V) y`` (3 p n k, p ~ 100), and an expansion by q columns costs three sparse products
     with an n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new
     rows and columns of the three reduced matrices.  (Keeping A V also held three more n x p buffers.)
+
+    A real starting basis (the natural modes) is kept apart, ``V = [B, Vc]`` with B real: every
+    product with V (``V^H W``, ``V S``) takes B's part as one real product with the real and
+    imaginary parts of the complex block side by side, half the multiply-adds of a complex product
+    with ``B + 0i``, which gives the same numbers to round-off.  B is 40 of the 60-110 columns
+    of a K on the multi-pylon bridges (measured at 7,834 DOFs, n x 93 against n x 30: 6.2
+    against 7.7 ms for ``V^H W``).
     """
 
     def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None, reduced=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
         self._size, self._last, self._adjoints = p, None, {}
+        real = not np.iscomplexobj(basis)
+        # B, the real leading columns (none for a complex basis), and the complex ones after it
+        self._real = np.ascontiguousarray(basis, dtype=float) if real else np.empty((n, 0))
+        self._p0 = self._real.shape[1]
         # room for what the expansions of one K add (``capacity`` columns in all, when the caller
         # knows): a buffer that grows is copied, and the old and new ones are held at once
-        self._buffer = np.empty((n, max(capacity or 2 * p, p)), dtype=complex)
-        self._buffer[:, :p] = basis
+        self._buffer = np.empty((n, max(capacity or 2 * p, p) - self._p0), dtype=complex)
+        if not real:
+            self._buffer[:, :p] = basis
         # ``reduced``: the three ``V^H A V`` when the caller has them (products is then not used)
         self.reduced = [np.asarray(r, dtype=complex) for r in reduced] if reduced is not None else \
-            [_adjoint_times(self.V, product) for product in products]
+            [self.adjoint_times(np.asarray(product, dtype=complex)) for product in products]
 
     @property
     def size(self) -> int:
@@ -138,17 +150,41 @@ class Projection:
 
     @property
     def V(self):
-        return self._buffer[:, : self._size]
+        """The basis (n, p), complex (a copy when it has a real part: :meth:`times` and
+        :meth:`adjoint_times` do the products without one)."""
+        complex_part = self._buffer[:, : self._size - self._p0]
+        return np.hstack([self._real, complex_part]) if self._p0 else complex_part
+
+    def adjoint_times(self, W):
+        """``V^H W`` (p, q) for a complex block W (n, q)."""
+        W = np.ascontiguousarray(W, dtype=complex)
+        p0 = self._p0
+        out = np.empty((self._size, W.shape[1]), dtype=complex)
+        if p0:
+            out[:p0] = (self._real.T @ W.view(float)).view(complex)
+        if self._size > p0:
+            out[p0:] = _adjoint_times(self._buffer[:, : self._size - p0], W)
+        return out
+
+    def times(self, S):
+        """``V S`` (n, q) for complex coordinates S (p, q)."""
+        p0 = self._p0
+        if not p0:
+            return self._buffer[:, : self._size] @ S
+        out = (self._real @ np.ascontiguousarray(S[:p0], dtype=complex).view(float)).view(complex)
+        if self._size > p0:
+            out += self._buffer[:, : self._size - p0] @ S[p0:]
+        return out
 
     def _append(self, block):
         n, capacity = self._buffer.shape
-        p, q = self._size, block.shape[1]
+        p, q = self._size - self._p0, block.shape[1]
         if p + q > capacity:
             grown = np.empty((n, max(p + q, capacity + capacity // 2)), dtype=complex)
             grown[:, :p] = self._buffer[:, :p]
             self._buffer = grown
         self._buffer[:, p:p + q] = block
-        self._size = p + q
+        self._size += q
 
     def _adjoint(self, i):
         """``mats[i]^H`` (csr), formed once: the left block of a non-Hermitian reduced matrix."""
@@ -160,14 +196,14 @@ class Projection:
         """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
         dropped, once more on the others normalized, then QR) and append what is independent;
         returns the number of columns added."""
-        n = self.V.shape[0]
+        n = self._buffer.shape[0]
         W = np.array(W, dtype=complex)
         norms = np.linalg.norm(W, axis=0)
         W = W[:, norms > 0] / norms[norms > 0]
         if W.shape[1] == 0 or self.size >= n:
             return 0
         for _ in range(2):
-            W -= self.V @ _adjoint_times(self.V, W)
+            W -= self.times(self.adjoint_times(W))
         # what is left of each direction, as a fraction of it: drop the dependent ones *before*
         # the QR, and orthonormalize the others as unit vectors.  (A QR of the raw remainders, a
         # few of 1e-10 among others of 1e-5, takes the round-off of the small ones as basis
@@ -184,7 +220,7 @@ class Projection:
         # "twice is enough"); once more for the directions that had little left
         small = left[keep] < THIRD_PASS
         if small.any():
-            W[:, small] -= self.V @ _adjoint_times(self.V, W[:, small])
+            W[:, small] -= self.times(self.adjoint_times(W[:, small]))
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
@@ -193,10 +229,10 @@ class Projection:
         Q = np.ascontiguousarray(Q)
         for i, matrix in enumerate(self.mats):
             new = _times(matrix, Q)
-            top = _adjoint_times(self.V, new)
+            top = self.adjoint_times(new)
             # a Hermitian matrix (C and K_s are real symmetric; Mt = M + A_ae is not) saves a
             # product: Q^H C V = (V^H C Q)^H; else Q^H Mt V = (Mt^H Q)^H V
-            left = top.conj().T if self.hermitian[i] else _adjoint_times(_times(self._adjoint(i), Q), self.V)
+            left = top.conj().T if self.hermitian[i] else self.adjoint_times(_times(self._adjoint(i), Q)).conj().T
             corner = _adjoint_times(Q, new)
             self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
         self._append(Q)
@@ -215,7 +251,7 @@ class Projection:
         if self._last is not None and self._last[0] is lam and self._last[1] is y:
             mx, cx = self._last[2:]
         else:
-            X = self.V @ y
+            X = self.times(y)
             mx, cx = self.mats[0] @ X, _times(self.mats[1], X)
         return mx * (2 * lam) + cx
 
@@ -223,7 +259,7 @@ class Projection:
         """``(X, R)``: the Ritz vectors ``X = V y`` and their residuals ``T(lambda) X`` (n, k), by
         sparse products with X."""
         mt, c, ks = self.mats
-        X = self.V @ y
+        X = self.times(y)
         mx, cx = mt @ X, _times(c, X)
         self._last = (lam, y, mx, cx)
         return X, mx * lam**2 + cx * lam + _times(ks, X)
