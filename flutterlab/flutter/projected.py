@@ -72,6 +72,14 @@ PROJECTED_ITERATIONS = 10
 STAGNATION = 0.5
 #: ... and its error is taken as this many of its last steps.
 STAGNANT_ERROR = 10.0
+#: A pending root whose error estimate on its corrected vector (:func:`_settled`) is below this
+#: (relative) is expanded by that correction, ``T(s_g)^{-1} r`` (solved already with its group's kept
+#: LU), instead of a Newton direction at its Ritz value (a new LU): with the basis's Rayleigh-Ritz
+#: the correction gains about 1/30 a step (the static correction's rate), so one step takes such a
+#: root below PROJECTED_STEP.  Measured on the 7,834-DOF bridge: of the roots still pending after the
+#: static correction, 20-80 % per K had estimates of 1e-9..1e-7.  Never twice in a row for a root
+#: (a correction that lay in the basis already would add nothing again).
+CORRECTED = 3e-8
 #: Roots this close (relative) share one factorization in an expansion.
 SHARED = 1e-2
 #: A new direction is dropped when orthogonalization leaves less than this of its norm.  What
@@ -331,6 +339,8 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     previous = None
     n_b = len(lam_predicted)
     previous_step = np.full(n_b, np.inf)
+    corrected = np.zeros(n_b, dtype=bool)  # expanded by their corrections in the last expansion
+    estimates = np.full(n_b, np.inf)
     shifts = [band_shift(lam_predicted[members]) for members in groups]
     for iteration in range(PROJECTED_ITERATIONS + 1):
         lam_all, Y = projection.roots()
@@ -363,7 +373,7 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            settled, corrections, estimates = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
@@ -379,14 +389,22 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
                     return None
                 blocks.append(solved)
         else:
-            # inverse iteration at the current Ritz values (shared within a tight cluster)
-            D = projection.derivatives(lam, y)
-            for todo in _clusters(lam, np.flatnonzero(pending)):
-                solved = solves(band_shift(lam[todo]), D[:, todo])
-                if solved is None:
-                    return None
-                blocks.append(solved)
-        if projection.expand(np.hstack(blocks)) == 0:
+            # inverse iteration at the current Ritz values (shared within a tight cluster), or the
+            # corrections solved already for the roots nearly converged (CORRECTED)
+            cheap = pending & (estimates < CORRECTED * np.abs(lam)) & ~corrected
+            blocks = _newton_blocks(projection, solves, lam, y, pending & ~cheap)
+            if blocks is None:
+                return None
+            blocks += [np.stack([corrections[b] for b in np.flatnonzero(cheap).tolist()], axis=1)] if cheap.any() else []
+            corrected = cheap
+        added = projection.expand(np.hstack(blocks))
+        if added == 0 and corrected.any():
+            # the corrections lay in the basis already: Newton's directions for those roots
+            blocks = _newton_blocks(projection, solves, lam, y, corrected)
+            if blocks is None:
+                return None
+            added, corrected = projection.expand(np.hstack(blocks)), np.zeros(n_b, dtype=bool)
+        if added == 0:
             # nothing new to add at this precision (every correction is below DEPENDENT of its
             # direction, or the basis spans the whole space): the Ritz pairs are as good as a
             # basis in double precision makes them, and the caller polishes those whose
@@ -402,12 +420,29 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     return None
 
 
+def _newton_blocks(projection, solves, lam, y, chosen):
+    """Newton's directions ``T(theta)^{-1} T'(theta) x`` of the ``chosen`` roots (one LU per cluster
+    of roots within SHARED), as a list of blocks, or None where an LU failed."""
+    if not chosen.any():
+        return []
+    D = projection.derivatives(lam, y)
+    blocks = []
+    for todo in _clusters(lam, np.flatnonzero(chosen)):
+        solved = solves(band_shift(lam[todo]), D[:, todo])
+        if solved is None:
+            return None
+        blocks.append(solved)
+    return blocks
+
+
 def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
-    """``(settled, corrections)``: which of the ``unsure`` roots have converged by
+    """``(settled, corrections, estimates)``: which of the ``unsure`` roots have converged by
     :func:`.sparse.error_estimate` on the corrected vector ``x - T(s_g)^{-1} r`` (below
-    PROJECTED_STEP relative), with the groups' kept LUs, and the corrections ``T(s_g)^{-1} r`` it
-    solved for, by branch (the caller's error estimate takes them again when these X and R are final)."""
+    PROJECTED_STEP relative), with the groups' kept LUs, the corrections ``T(s_g)^{-1} r`` it
+    solved for, by branch (the caller's error estimate takes them again when these X and R are final),
+    and the estimates (n_b,), infinite for the roots not asked."""
     settled = np.zeros(lam.size, dtype=bool)
+    estimates = np.full(lam.size, np.inf)
     corrections = {}
     for g, members in enumerate(groups):
         chosen = members[unsure[members]]
@@ -418,8 +453,9 @@ def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
             continue
         estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
         settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
+        estimates[chosen] = estimate
         corrections.update(zip(chosen.tolist(), solved.T))
-    return settled, corrections
+    return settled, corrections, estimates
 
 
 def _clusters(lam, indices):
