@@ -151,3 +151,72 @@ def test_a_resolve_block_starts_warm_from_the_solved_end_of_its_interval():
     assert cold_counts["projected"] == counts["projected"] == 1
     assert counts["expansions"] < cold_counts["expansions"]
     assert _relative_gap(warm, cold).max() < ACCURACY
+
+
+def _solved_with(monkeypatch, model, **constants):
+    """``(problem, roots, calls)``: the sparse solver on GRID with these constants of :mod:`.projected`,
+    and how many full Ritz eigs and local solves (:meth:`.projected.Projection.nearest_roots`) it took."""
+    roots, nearest = projected.Projection.roots, projected.Projection.nearest_roots
+    calls = {"eig": 0, "local": 0}
+
+    def counted_roots(self, *args):
+        calls["eig"] += 1
+        return roots(self, *args)
+
+    def counted_nearest(self, *args):
+        found = nearest(self, *args)
+        calls["local"] += found is not None
+        return found
+
+    for name, value in constants.items():
+        monkeypatch.setattr(projected, name, value)
+    monkeypatch.setattr(projected.Projection, "roots", counted_roots)
+    monkeypatch.setattr(projected.Projection, "nearest_roots", counted_nearest)
+    problem = direct_problem(model, damping=0.005, solver="sparse")[0]
+    found = problem.solve(GRID)
+    for name in constants:
+        monkeypatch.setattr(projected, name, getattr(_DEFAULTS, name))
+    monkeypatch.setattr(projected.Projection, "roots", roots)
+    monkeypatch.setattr(projected.Projection, "nearest_roots", nearest)
+    assert problem.counts["projected"] == len(GRID)
+    return problem, found, calls
+
+
+class _DEFAULTS:
+    CORRECTED, LOCAL_ROOTS = projected.CORRECTED, projected.LOCAL_ROOTS
+
+
+def _assert_dense_roots(problem, found, model):
+    """Every root within ACCURACY of the dense solver's, polished by Newton."""
+    roots = direct_problem(model, damping=0.005, solver="dense")[0].solve(GRID)
+    for j, K in enumerate(GRID):
+        mats, _ = problem.pencil.coefficients(K)
+        reference = np.array([newton_eigenpair(*mats, roots.lam[j, b], roots.vectors[j, :, b])[0]
+                              for b in range(roots.lam.shape[1])])
+        gaps = np.abs(found.lam[j][:, None] - reference[None, :])
+        assert np.all(gaps.min(axis=1) < ACCURACY * np.abs(reference[gaps.argmin(axis=1)]))
+
+
+def test_nearly_converged_roots_expand_by_their_corrections_instead_of_an_lu_each(monkeypatch):
+    """A pending root whose corrected-vector estimate is below CORRECTED adds the correction its
+    group's kept LU solved, not a Newton direction at its Ritz value: fewer LUs, the same roots."""
+    model = cantilever(60)
+    newton, newton_roots, _ = _solved_with(monkeypatch, model, CORRECTED=0.0, LOCAL_ROOTS=0)
+    corrected, corrected_roots, _ = _solved_with(monkeypatch, model, LOCAL_ROOTS=0)
+    assert corrected.counts["factorizations"] < newton.counts["factorizations"]
+    assert _relative_gap(corrected_roots, newton_roots).max() < ACCURACY
+    _assert_dense_roots(corrected, corrected_roots, model)
+
+
+def test_a_tail_of_pending_roots_is_solved_on_the_small_problem_the_others_locked(monkeypatch):
+    """When a few roots are left after a Newton expansion, Newton's method on the p x p problem
+    solves them (the converged ones locked) instead of the full 2p x 2p eig: fewer eigs, the same
+    expansions and LUs, the same roots."""
+    model = cantilever(60)
+    full, full_roots, full_calls = _solved_with(monkeypatch, model, LOCAL_ROOTS=0)
+    local, local_roots, local_calls = _solved_with(monkeypatch, model)
+    assert full_calls["local"] == 0 < local_calls["local"]
+    assert local_calls["eig"] < full_calls["eig"]
+    assert local.counts["factorizations"] == full.counts["factorizations"]
+    assert _relative_gap(local_roots, full_roots).max() < ACCURACY
+    _assert_dense_roots(local, local_roots, model)

@@ -23,7 +23,13 @@ modes' static correction.  The further ones are inverse iteration at the current
 ``w = T(\theta)^{-1} T'(\theta) x`` (Newton's direction; one LU per root, or per cluster of roots
 within SHARED of each other): convergence is then fast, two to four expansions from the modes
 to round-off on the test models, where a fixed shift converged linearly at about 1/30 per
-expansion.  Cost per K: a few dozen sparse LUs of a banded matrix, sparse products with
+expansion.  A root nearly converged (its error estimate on the corrected vector below CORRECTED)
+is expanded instead by that correction, which its group's kept LU solved already: with the
+Rayleigh-Ritz step it gains the static correction's 1/30, enough, at no new LU.  And when only a
+few roots are left after such an expansion (LOCAL_ROOTS), only they are solved again, by Newton's
+method on the p x p problem from their last Ritz pairs, the converged ones locked (their pairs
+kept), instead of the whole ``2p x 2p`` eig and the residuals of every root.  Cost per K: a few
+dozen sparse LUs of a banded matrix, sparse products with
 ``n x q`` blocks, dense ``n x p`` products and a ``2p x 2p`` eigen-solve -- close to linear in
 n, with no Arnoldi restarts.
 
@@ -80,6 +86,21 @@ STAGNANT_ERROR = 10.0
 #: static correction, 20-80 % per K had estimates of 1e-9..1e-7.  Never twice in a row for a root
 #: (a correction that lay in the basis already would add nothing again).
 CORRECTED = 3e-8
+#: When no more than this many roots are left to solve after an expansion by Newton's directions or
+#: corrections, only they are solved again: each by Newton's method on the p x p problem from its
+#: last Ritz pair, to a root nearer to it than a tenth of the distance to any other Ritz value of
+#: the last eig (else the full eig and the matching decide).  The others are locked: their Ritz
+#: pairs, residuals and errors from the expansion that converged them.  The full 2p x 2p eig, the
+#: matching and the residuals of all roots cost about 100 ms at 7,834 DOFs for the one or two roots of
+#: such a tail (measured: 5 of 16 K ended with one); a local solve, a few ms a root.
+LOCAL_ROOTS = 12
+#: Locked are the roots that stopped moving (step below PROJECTED_STEP) and those whose error estimate
+#: on the corrected vector (:func:`_settled`) is below LOCKED relative.  (A tenth of PROJECTED_STEP: a
+#: root locked with an estimate of 9e-10 kept an error of 5e-9 on the 7,834-DOF bridge, which the next
+#: Rayleigh-Ritz took to 4e-10.)
+LOCKED = 1e-10
+#: ... in this many of Newton's steps on the p x p problem at most.
+LOCAL_STEPS = 12
 #: Roots this close (relative) share one factorization in an expansion.
 SHARED = 1e-2
 #: A new direction is dropped when orthogonalization leaves less than this of its norm.  What
@@ -253,15 +274,45 @@ class Projection:
         lam, y = companion_roots(mt[None], c, ks)
         return lam[0], y[0]
 
-    def derivatives(self, lam, y):
-        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
-        (from the products :meth:`residuals` formed for the same pairs, when it did)."""
+    def nearest_roots(self, lam, y, limit):
+        r"""The Ritz pairs of the p x p problem nearest the pairs ``(lam, y)`` (k,), (p, k): Newton's
+        method on it from each (the Rayleigh functional iteration, inverse iteration
+        ``z <- T(theta)^{-1} T'(theta) z`` with ``theta <- theta - z^H T(theta) z / z^H T'(theta) z``),
+        until the step stops shrinking.  ``(lam, y)`` with unit columns, or None when one does not
+        converge within ``limit`` (k,) of its start in LOCAL_STEPS steps (or T(theta) is singular).  The
+        eig's Ritz values and these agree to the round-off of the p x p problem."""
+        mt, c, ks = self.reduced
+        found, vectors = np.empty(lam.size, dtype=complex), np.empty(y.shape, dtype=complex)
+        for j, (theta, z, most) in enumerate(zip(lam, y.T, limit)):
+            start, last = theta, np.inf
+            for _ in range(LOCAL_STEPS):
+                T, derivative = theta * theta * mt + theta * c + ks, 2 * theta * mt + c
+                try:
+                    z = np.linalg.solve(T, derivative @ z)
+                except np.linalg.LinAlgError:
+                    return None
+                z /= np.linalg.norm(z)
+                delta = (z.conj() @ (T @ z)) / (z.conj() @ (derivative @ z))
+                theta = theta - delta
+                if not abs(delta) < 0.5 * last:
+                    break
+                last = abs(delta)
+            if not (np.isfinite(theta) and abs(theta - start) <= most) or \
+                    not last <= 1e3 * np.finfo(float).eps * abs(theta):
+                return None
+            found[j], vectors[:, j] = theta, z
+        return found, vectors
+
+    def derivatives(self, lam, y, columns):
+        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k) of the pairs ``columns``: the inverse
+        iteration's right-hand sides (from the products :meth:`residuals` formed for the same pairs,
+        when it did)."""
         if self._last is not None and self._last[0] is lam and self._last[1] is y:
-            mx, cx = self._last[2:]
+            mx, cx = self._last[2][:, columns], self._last[3][:, columns]
         else:
-            X = self.times(y)
+            X = self.times(y[:, columns])
             mx, cx = self.mats[0] @ X, _times(self.mats[1], X)
-        return mx * (2 * lam) + cx
+        return mx * (2 * lam[columns]) + cx
 
     def residuals(self, lam, y):
         """``(X, R)``: the Ritz vectors ``X = V y`` and their residuals ``T(lambda) X`` (n, k), by
@@ -342,16 +393,31 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     corrected = np.zeros(n_b, dtype=bool)  # expanded by their corrections in the last expansion
     estimates = np.full(n_b, np.inf)
     shifts = [band_shift(lam_predicted[members]) for members in groups]
+    local, corrections = None, {}
     for iteration in range(PROJECTED_ITERATIONS + 1):
-        lam_all, Y = projection.roots()
-        if lam_all.size < n_b:
-            return None
-        coordinates = np.zeros((projection.size, n_b), dtype=complex)
-        coordinates[: predicted_coordinates.shape[0]] = predicted_coordinates
-        pick = select(lam_all, Y, lam_predicted, coordinates)
-        lam, y = lam_all[pick], Y[:, pick]
-        X, R = projection.residuals(lam, y)
-        eta = backward_error(projection.mats, projection.norms, lam, X, R)
+        found = None if local is None else \
+            projection.nearest_roots(lam[local], _padded(y[:, local], projection.size), limit)
+        if found is None:
+            local = None
+            lam_all, Y = projection.roots()
+            if lam_all.size < n_b:
+                return None
+            coordinates = np.zeros((projection.size, n_b), dtype=complex)
+            coordinates[: predicted_coordinates.shape[0]] = predicted_coordinates
+            pick = select(lam_all, Y, lam_predicted, coordinates)
+            lam, y = lam_all[pick], Y[:, pick]
+            X, R = projection.residuals(lam, y)
+            eta = backward_error(projection.mats, projection.norms, lam, X, R)
+            corrections = {}
+        else:
+            # LOCAL_ROOTS: the pending roots solved again, the others locked
+            lam, y, X, R, eta = lam.copy(), _padded(y, projection.size), X.copy(), R.copy(), eta.copy()
+            lam[local], y[:, local] = found
+            X[:, local], R[:, local] = projection.residuals(lam[local], y[:, local])
+            eta[local] = backward_error(projection.mats, projection.norms, lam[local], X[:, local], R[:, local])
+            locked, last_moved, last_step = np.ones(n_b, dtype=bool), moved, previous_step
+            locked[local] = False
+            corrections = {b: v for b, v in corrections.items() if locked[b]}
         # how far each root moved: to the nearest previous one, since within a cluster of nearly
         # equal roots the matching may permute them from one expansion to the next
         step = (np.full(n_b, np.inf) if previous is None
@@ -365,7 +431,9 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
-        corrections = {}
+        if local is not None:  # a locked root keeps what the expansion that converged it said
+            moved, previous_step = np.where(locked, last_moved, moved), np.where(locked, last_step, step)
+            pending &= ~locked
         if iteration > 0:
             # a root that has just converged moved by its whole error in the last expansion (1e-5
             # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
@@ -373,7 +441,10 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled, corrections, estimates = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            if local is not None:
+                unsure &= ~locked
+            settled, solved, estimates = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            corrections.update(solved)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
@@ -404,6 +475,13 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             if blocks is None:
                 return None
             added, corrected = projection.expand(np.hstack(blocks)), np.zeros(n_b, dtype=bool)
+        stopped = (eta < RESIDUAL_TOLERANCE) & ((step < PROJECTED_STEP) | (estimates < LOCKED * np.abs(lam)))
+        if local is not None:
+            stopped |= locked
+        if added and iteration > 0 and np.count_nonzero(~stopped) <= LOCAL_ROOTS and lam_all.size > 1:
+            # each may move by a tenth of its distance to the nearest other Ritz value of the last eig
+            local = np.flatnonzero(~stopped)
+            limit = 0.1 * np.sort(np.abs(lam_all[None, :] - lam[local][:, None]), axis=1)[:, 1]
         if added == 0:
             # nothing new to add at this precision (every correction is below DEPENDENT of its
             # direction, or the basis spans the whole space): the Ritz pairs are as good as a
@@ -420,15 +498,23 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     return None
 
 
+def _padded(y, size):
+    """Coordinates ``y`` (p, k) in a basis grown to ``size`` columns (zeros in the new ones)."""
+    out = np.zeros((size, y.shape[1]), dtype=complex)
+    out[: y.shape[0]] = y
+    return out
+
+
 def _newton_blocks(projection, solves, lam, y, chosen):
     """Newton's directions ``T(theta)^{-1} T'(theta) x`` of the ``chosen`` roots (one LU per cluster
     of roots within SHARED), as a list of blocks, or None where an LU failed."""
     if not chosen.any():
         return []
-    D = projection.derivatives(lam, y)
+    chosen = np.flatnonzero(chosen)
+    D = dict(zip(chosen.tolist(), projection.derivatives(lam, y, chosen).T))
     blocks = []
-    for todo in _clusters(lam, np.flatnonzero(chosen)):
-        solved = solves(band_shift(lam[todo]), D[:, todo])
+    for todo in _clusters(lam, chosen):
+        solved = solves(band_shift(lam[todo]), np.stack([D[b] for b in todo], axis=1))
         if solved is None:
             return None
         blocks.append(solved)
