@@ -211,12 +211,12 @@ def test_nearly_converged_roots_expand_by_their_corrections_instead_of_an_lu_eac
 def test_a_tail_of_pending_roots_is_solved_on_the_small_problem_the_others_locked(monkeypatch):
     """When a few roots are left after a Newton expansion, Newton's method on the p x p problem
     solves them (the converged ones locked) instead of the full 2p x 2p eig: fewer eigs, the same
-    expansions and LUs, the same roots."""
+    roots.  (Not the same LUs: the two paths round differently, and which root needs one more Newton
+    step depends on the BLAS kernel -- 27 against 28 under OPENBLAS_CORETYPE=Sandybridge.)"""
     model = cantilever(60)
     full, full_roots, full_calls = _solved_with(monkeypatch, model, LOCAL_ROOTS=0)
     local, local_roots, local_calls = _solved_with(monkeypatch, model)
     assert full_calls["local"] == 0 < local_calls["local"]
     assert local_calls["eig"] < full_calls["eig"]
-    assert local.counts["factorizations"] == full.counts["factorizations"]
     assert _relative_gap(local_roots, full_roots).max() < ACCURACY
     _assert_dense_roots(local, local_roots, model)
