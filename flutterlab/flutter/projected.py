@@ -631,7 +631,7 @@ class ProjectedStrategy:
         corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
         error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
-            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)
+            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error, residuals=found.R)
         except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
             return None
         return lam, X.astype(self.vector_dtype), error, X, counts

@@ -36,7 +36,7 @@ def band_shift(lam) -> complex:
     return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
 
 
-def checked_roots(mats, norms, lam, X, K, error=None, polish=None):
+def checked_roots(mats, norms, lam, X, K, error=None, polish=None, residuals=None):
     """The roots with their error estimates, every one verified.
 
     A pair whose backward error exceeds RESIDUAL_TOLERANCE is refined by Newton, else the solve
@@ -48,12 +48,13 @@ def checked_roots(mats, norms, lam, X, K, error=None, polish=None):
     Newton too.  ``error``: the estimates when the caller has them (a projected solve, whose
     Galerkin pairs make :func:`.sparse.error_estimate` read zero).  ``polish(lam, x) -> (lam, x) | None``:
     the refinement (default :func:`.eigen.newton_eigenpair` on ``mats``; one that converges to the same
-    tolerance and checks the same residual).  Returns ``(lam, X, error)``.
+    tolerance and checks the same residual).  ``residuals``: ``T(lam) X`` when the caller has formed it
+    (the projected solve: three sparse products with every root's vector fewer).  Returns ``(lam, X, error)``.
     """
     if polish is None:
         polish = lambda lam, x: newton_eigenpair(*mats, lam, x)  # noqa: E731
     lam, X = np.array(lam), np.array(X)
-    eta = backward_error(mats, norms, lam, X)
+    eta = backward_error(mats, norms, lam, X, residuals)
     error = error_estimate(mats, lam, X) if error is None else np.array(error, dtype=float)
     unresolved = ((ERROR_SAFETY * error >= np.abs(lam.real)) & (error > POLISHED * np.abs(lam))) | \
         (error > ACCURACY * np.abs(lam))
