@@ -125,8 +125,12 @@ THIRD_PASS = 1e-3
 #: every LU of the same pattern), partial pivoting kept.  Measured (CPU, min of 4): 7,834 DOFs 0.0123
 #: against 0.0136 s per LU, 15,862 DOFs 0.0237 against 0.0300 s; L + U 6 % and 16 % smaller.  These
 #: LUs only make expansion directions and the corrections the error estimates are taken on; Newton's
-#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.
-BANDED_OPTIONS = {"permc_spec": "NATURAL"}
+#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.  Threshold pivoting
+#: (a diagonal pivot kept while it is a tenth of its column's largest entry, the usual relaxation):
+#: at 15,862 DOFs L + U 12 % smaller, an LU 20-24 against 24-26 ms, the solves' backward errors the
+#: same (1e-22 relative to ||T||_F, four shifts in the band); the 7,834-DOF sweep's blocks 0.479 -> 0.456
+#: CPU s per K (in-process A/B), roots within 2e-11.
+BANDED_OPTIONS = {"permc_spec": "NATURAL", "diag_pivot_thresh": 0.1}
 
 
 def _adjoint_times(V, W):
