@@ -122,7 +122,7 @@ THIRD_PASS = 1e-3
 #: SuperLU's options for the expansions' LUs, of ``P T(s) P^T`` in the pencil's reverse
 #: Cuthill-McKee ordering (:meth:`.sparse.SparsePencil.banded_order`, formed once per problem):
 #: no column ordering per LU (SuperLU's default, COLAMD on the pattern of ``A^T A``, is recomputed at
-#: every LU of the same pattern), partial pivoting kept.  Measured (CPU, min of 4): 7,834 DOFs 0.0123
+#: every LU of the same pattern).  Measured (CPU, min of 4): 7,834 DOFs 0.0123
 #: against 0.0136 s per LU, 15,862 DOFs 0.0237 against 0.0300 s; L + U 6 % and 16 % smaller.  These
 #: LUs only make expansion directions and the corrections the error estimates are taken on; Newton's
 #: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.  Threshold pivoting
