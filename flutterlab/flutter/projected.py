@@ -23,7 +23,13 @@ modes' static correction.  The further ones are inverse iteration at the current
 ``w = T(\theta)^{-1} T'(\theta) x`` (Newton's direction; one LU per root, or per cluster of roots
 within SHARED of each other): convergence is then fast, two to four expansions from the modes
 to round-off on the test models, where a fixed shift converged linearly at about 1/30 per
-expansion.  Cost per K: a few dozen sparse LUs of a banded matrix, sparse products with
+expansion.  A root nearly converged (its error estimate on the corrected vector below CORRECTED)
+is expanded instead by that correction, which its group's kept LU solved already: with the
+Rayleigh-Ritz step it gains the static correction's 1/30, enough, at no new LU.  And when only a
+few roots are left after such an expansion (LOCAL_ROOTS), only they are solved again, by Newton's
+method on the p x p problem from their last Ritz pairs, the converged ones locked (their pairs
+kept), instead of the whole ``2p x 2p`` eig and the residuals of every root.  Cost per K: a few
+dozen sparse LUs of a banded matrix, sparse products with
 ``n x q`` blocks, dense ``n x p`` products and a ``2p x 2p`` eigen-solve -- close to linear in
 n, with no Arnoldi restarts.
 
@@ -72,6 +78,29 @@ PROJECTED_ITERATIONS = 10
 STAGNATION = 0.5
 #: ... and its error is taken as this many of its last steps.
 STAGNANT_ERROR = 10.0
+#: A pending root whose error estimate on its corrected vector (:func:`_settled`) is below this
+#: (relative) is expanded by that correction, ``T(s_g)^{-1} r`` (solved already with its group's kept
+#: LU), instead of a Newton direction at its Ritz value (a new LU): with the basis's Rayleigh-Ritz
+#: the correction gains about 1/30 a step (the static correction's rate), so one step takes such a
+#: root below PROJECTED_STEP.  Measured on the 7,834-DOF bridge: of the roots still pending after the
+#: static correction, 20-80 % per K had estimates of 1e-9..1e-7.  Never twice in a row for a root
+#: (a correction that lay in the basis already would add nothing again).
+CORRECTED = 3e-8
+#: When no more than this many roots are left to solve after an expansion by Newton's directions or
+#: corrections, only they are solved again: each by Newton's method on the p x p problem from its
+#: last Ritz pair, to a root nearer to it than a tenth of the distance to any other Ritz value of
+#: the last eig (else the full eig and the matching decide).  The others are locked: their Ritz
+#: pairs, residuals and errors from the expansion that converged them.  The full 2p x 2p eig, the
+#: matching and the residuals of all roots cost about 100 ms at 7,834 DOFs for the one or two roots of
+#: such a tail (measured: 5 of 16 K ended with one); a local solve, a few ms a root.
+LOCAL_ROOTS = 12
+#: Locked are the roots that stopped moving (step below PROJECTED_STEP) and those whose error estimate
+#: on the corrected vector (:func:`_settled`) is below LOCKED relative.  (A tenth of PROJECTED_STEP: a
+#: root locked with an estimate of 9e-10 kept an error of 5e-9 on the 7,834-DOF bridge, which the next
+#: Rayleigh-Ritz took to 4e-10.)
+LOCKED = 1e-10
+#: ... in this many of Newton's steps on the p x p problem at most.
+LOCAL_STEPS = 12
 #: Roots this close (relative) share one factorization in an expansion.
 SHARED = 1e-2
 #: A new direction is dropped when orthogonalization leaves less than this of its norm.  What
@@ -93,11 +122,15 @@ THIRD_PASS = 1e-3
 #: SuperLU's options for the expansions' LUs, of ``P T(s) P^T`` in the pencil's reverse
 #: Cuthill-McKee ordering (:meth:`.sparse.SparsePencil.banded_order`, formed once per problem):
 #: no column ordering per LU (SuperLU's default, COLAMD on the pattern of ``A^T A``, is recomputed at
-#: every LU of the same pattern), partial pivoting kept.  Measured (CPU, min of 4): 7,834 DOFs 0.0123
+#: every LU of the same pattern).  Measured (CPU, min of 4): 7,834 DOFs 0.0123
 #: against 0.0136 s per LU, 15,862 DOFs 0.0237 against 0.0300 s; L + U 6 % and 16 % smaller.  These
 #: LUs only make expansion directions and the corrections the error estimates are taken on; Newton's
-#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.
-BANDED_OPTIONS = {"permc_spec": "NATURAL"}
+#: polishing (:mod:`.roots`) and the crossings' refinement keep SuperLU's defaults.  Threshold pivoting
+#: (a diagonal pivot kept while it is a tenth of its column's largest entry, the usual relaxation):
+#: at 15,862 DOFs L + U 12 % smaller, an LU 20-24 against 24-26 ms, the solves' backward errors the
+#: same (1e-22 relative to ||T||_F, four shifts in the band); the 7,834-DOF sweep's blocks 0.479 -> 0.456
+#: CPU s per K (in-process A/B), roots within 2e-11.
+BANDED_OPTIONS = {"permc_spec": "NATURAL", "diag_pivot_thresh": 0.1}
 
 
 def _adjoint_times(V, W):
@@ -118,19 +151,31 @@ class Projection:
     dense ``(A V) y`` (3 p n k, p ~ 100), and an expansion by q columns costs three sparse products
     with an n x q block (four when ``Mt`` is not Hermitian: ``Q^H Mt V = (Mt^H Q)^H V``) and the new
     rows and columns of the three reduced matrices.  (Keeping A V also held three more n x p buffers.)
+
+    A real starting basis (the natural modes) is kept apart, ``V = [B, Vc]`` with B real: every
+    product with V (``V^H W``, ``V S``) takes B's part as one real product with the real and
+    imaginary parts of the complex block side by side, half the multiply-adds of a complex product
+    with ``B + 0i``, which gives the same numbers to round-off.  B is 40 of the 60-110 columns
+    of a K on the multi-pylon bridges (measured at 7,834 DOFs, n x 93 against n x 30: 6.2
+    against 7.7 ms for ``V^H W``).
     """
 
     def __init__(self, mats, norms, basis, products, hermitian=(False, False, False), capacity=None, reduced=None):
         self.mats, self.norms, self.hermitian = [m.tocsr() for m in mats], norms, hermitian
         n, p = basis.shape
         self._size, self._last, self._adjoints = p, None, {}
+        real = not np.iscomplexobj(basis)
+        # B, the real leading columns (none for a complex basis), and the complex ones after it
+        self._real = np.ascontiguousarray(basis, dtype=float) if real else np.empty((n, 0))
+        self._p0 = self._real.shape[1]
         # room for what the expansions of one K add (``capacity`` columns in all, when the caller
         # knows): a buffer that grows is copied, and the old and new ones are held at once
-        self._buffer = np.empty((n, max(capacity or 2 * p, p)), dtype=complex)
-        self._buffer[:, :p] = basis
+        self._buffer = np.empty((n, max(capacity or 2 * p, p) - self._p0), dtype=complex)
+        if not real:
+            self._buffer[:, :p] = basis
         # ``reduced``: the three ``V^H A V`` when the caller has them (products is then not used)
         self.reduced = [np.asarray(r, dtype=complex) for r in reduced] if reduced is not None else \
-            [_adjoint_times(self.V, product) for product in products]
+            [self.adjoint_times(np.asarray(product, dtype=complex)) for product in products]
 
     @property
     def size(self) -> int:
@@ -138,17 +183,41 @@ class Projection:
 
     @property
     def V(self):
-        return self._buffer[:, : self._size]
+        """The basis (n, p), complex (a copy when it has a real part: :meth:`times` and
+        :meth:`adjoint_times` do the products without one)."""
+        complex_part = self._buffer[:, : self._size - self._p0]
+        return np.hstack([self._real, complex_part]) if self._p0 else complex_part
+
+    def adjoint_times(self, W):
+        """``V^H W`` (p, q) for a complex block W (n, q)."""
+        W = np.ascontiguousarray(W, dtype=complex)
+        p0 = self._p0
+        out = np.empty((self._size, W.shape[1]), dtype=complex)
+        if p0:
+            out[:p0] = (self._real.T @ W.view(float)).view(complex)
+        if self._size > p0:
+            out[p0:] = _adjoint_times(self._buffer[:, : self._size - p0], W)
+        return out
+
+    def times(self, S):
+        """``V S`` (n, q) for complex coordinates S (p, q)."""
+        p0 = self._p0
+        if not p0:
+            return self._buffer[:, : self._size] @ S
+        out = (self._real @ np.ascontiguousarray(S[:p0], dtype=complex).view(float)).view(complex)
+        if self._size > p0:
+            out += self._buffer[:, : self._size - p0] @ S[p0:]
+        return out
 
     def _append(self, block):
         n, capacity = self._buffer.shape
-        p, q = self._size, block.shape[1]
+        p, q = self._size - self._p0, block.shape[1]
         if p + q > capacity:
             grown = np.empty((n, max(p + q, capacity + capacity // 2)), dtype=complex)
             grown[:, :p] = self._buffer[:, :p]
             self._buffer = grown
         self._buffer[:, p:p + q] = block
-        self._size = p + q
+        self._size += q
 
     def _adjoint(self, i):
         """``mats[i]^H`` (csr), formed once: the left block of a non-Hermitian reduced matrix."""
@@ -160,14 +229,14 @@ class Projection:
         """Orthonormalize W against V (classical Gram-Schmidt twice, the dependent directions
         dropped, once more on the others normalized, then QR) and append what is independent;
         returns the number of columns added."""
-        n = self.V.shape[0]
+        n = self._buffer.shape[0]
         W = np.array(W, dtype=complex)
         norms = np.linalg.norm(W, axis=0)
         W = W[:, norms > 0] / norms[norms > 0]
         if W.shape[1] == 0 or self.size >= n:
             return 0
         for _ in range(2):
-            W -= self.V @ _adjoint_times(self.V, W)
+            W -= self.times(self.adjoint_times(W))
         # what is left of each direction, as a fraction of it: drop the dependent ones *before*
         # the QR, and orthonormalize the others as unit vectors.  (A QR of the raw remainders, a
         # few of 1e-10 among others of 1e-5, takes the round-off of the small ones as basis
@@ -184,7 +253,7 @@ class Projection:
         # "twice is enough"); once more for the directions that had little left
         small = left[keep] < THIRD_PASS
         if small.any():
-            W[:, small] -= self.V @ _adjoint_times(self.V, W[:, small])
+            W[:, small] -= self.times(self.adjoint_times(W[:, small]))
         Q, R = np.linalg.qr(W)
         keep = np.abs(np.diag(R)) > DEPENDENT
         Q = Q[:, keep][:, : n - self.size]
@@ -193,10 +262,10 @@ class Projection:
         Q = np.ascontiguousarray(Q)
         for i, matrix in enumerate(self.mats):
             new = _times(matrix, Q)
-            top = _adjoint_times(self.V, new)
+            top = self.adjoint_times(new)
             # a Hermitian matrix (C and K_s are real symmetric; Mt = M + A_ae is not) saves a
             # product: Q^H C V = (V^H C Q)^H; else Q^H Mt V = (Mt^H Q)^H V
-            left = top.conj().T if self.hermitian[i] else _adjoint_times(_times(self._adjoint(i), Q), self.V)
+            left = top.conj().T if self.hermitian[i] else self.adjoint_times(_times(self._adjoint(i), Q)).conj().T
             corner = _adjoint_times(Q, new)
             self.reduced[i] = np.block([[self.reduced[i], top], [left, corner]])
         self._append(Q)
@@ -209,21 +278,51 @@ class Projection:
         lam, y = companion_roots(mt[None], c, ks)
         return lam[0], y[0]
 
-    def derivatives(self, lam, y):
-        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k): the inverse iteration's right-hand sides
-        (from the products :meth:`residuals` formed for the same pairs, when it did)."""
+    def nearest_roots(self, lam, y, limit):
+        r"""The Ritz pairs of the p x p problem nearest the pairs ``(lam, y)`` (k,), (p, k): Newton's
+        method on it from each (the Rayleigh functional iteration, inverse iteration
+        ``z <- T(theta)^{-1} T'(theta) z`` with ``theta <- theta - z^H T(theta) z / z^H T'(theta) z``),
+        until the step stops shrinking.  ``(lam, y)`` with unit columns, or None when one does not
+        converge within ``limit`` (k,) of its start in LOCAL_STEPS steps (or T(theta) is singular).  The
+        eig's Ritz values and these agree to the round-off of the p x p problem."""
+        mt, c, ks = self.reduced
+        found, vectors = np.empty(lam.size, dtype=complex), np.empty(y.shape, dtype=complex)
+        for j, (theta, z, most) in enumerate(zip(lam, y.T, limit)):
+            start, last = theta, np.inf
+            for _ in range(LOCAL_STEPS):
+                T, derivative = theta * theta * mt + theta * c + ks, 2 * theta * mt + c
+                try:
+                    z = np.linalg.solve(T, derivative @ z)
+                except np.linalg.LinAlgError:
+                    return None
+                z /= np.linalg.norm(z)
+                delta = (z.conj() @ (T @ z)) / (z.conj() @ (derivative @ z))
+                theta = theta - delta
+                if not abs(delta) < 0.5 * last:
+                    break
+                last = abs(delta)
+            if not (np.isfinite(theta) and abs(theta - start) <= most) or \
+                    not last <= 1e3 * np.finfo(float).eps * abs(theta):
+                return None
+            found[j], vectors[:, j] = theta, z
+        return found, vectors
+
+    def derivatives(self, lam, y, columns):
+        """``T'(lambda) V y = (2 lambda Mt + C) V y`` (n, k) of the pairs ``columns``: the inverse
+        iteration's right-hand sides (from the products :meth:`residuals` formed for the same pairs,
+        when it did)."""
         if self._last is not None and self._last[0] is lam and self._last[1] is y:
-            mx, cx = self._last[2:]
+            mx, cx = self._last[2][:, columns], self._last[3][:, columns]
         else:
-            X = self.V @ y
+            X = self.times(y[:, columns])
             mx, cx = self.mats[0] @ X, _times(self.mats[1], X)
-        return mx * (2 * lam) + cx
+        return mx * (2 * lam[columns]) + cx
 
     def residuals(self, lam, y):
         """``(X, R)``: the Ritz vectors ``X = V y`` and their residuals ``T(lambda) X`` (n, k), by
         sparse products with X."""
         mt, c, ks = self.mats
-        X = self.V @ y
+        X = self.times(y)
         mx, cx = mt @ X, _times(c, X)
         self._last = (lam, y, mx, cx)
         return X, mx * lam**2 + cx * lam + _times(ks, X)
@@ -295,17 +394,34 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     previous = None
     n_b = len(lam_predicted)
     previous_step = np.full(n_b, np.inf)
+    corrected = np.zeros(n_b, dtype=bool)  # expanded by their corrections in the last expansion
+    estimates = np.full(n_b, np.inf)
     shifts = [band_shift(lam_predicted[members]) for members in groups]
+    local, corrections = None, {}
     for iteration in range(PROJECTED_ITERATIONS + 1):
-        lam_all, Y = projection.roots()
-        if lam_all.size < n_b:
-            return None
-        coordinates = np.zeros((projection.size, n_b), dtype=complex)
-        coordinates[: predicted_coordinates.shape[0]] = predicted_coordinates
-        pick = select(lam_all, Y, lam_predicted, coordinates)
-        lam, y = lam_all[pick], Y[:, pick]
-        X, R = projection.residuals(lam, y)
-        eta = backward_error(projection.mats, projection.norms, lam, X, R)
+        found = None if local is None else \
+            projection.nearest_roots(lam[local], _padded(y[:, local], projection.size), limit)
+        if found is None:
+            local = None
+            lam_all, Y = projection.roots()
+            if lam_all.size < n_b:
+                return None
+            coordinates = np.zeros((projection.size, n_b), dtype=complex)
+            coordinates[: predicted_coordinates.shape[0]] = predicted_coordinates
+            pick = select(lam_all, Y, lam_predicted, coordinates)
+            lam, y = lam_all[pick], Y[:, pick]
+            X, R = projection.residuals(lam, y)
+            eta = backward_error(projection.mats, projection.norms, lam, X, R)
+            corrections = {}
+        else:
+            # LOCAL_ROOTS: the pending roots solved again, the others locked
+            lam, y, X, R, eta = lam.copy(), _padded(y, projection.size), X.copy(), R.copy(), eta.copy()
+            lam[local], y[:, local] = found
+            X[:, local], R[:, local] = projection.residuals(lam[local], y[:, local])
+            eta[local] = backward_error(projection.mats, projection.norms, lam[local], X[:, local], R[:, local])
+            locked, last_moved, last_step = np.ones(n_b, dtype=bool), moved, previous_step
+            locked[local] = False
+            corrections = {b: v for b, v in corrections.items() if locked[b]}
         # how far each root moved: to the nearest previous one, since within a cluster of nearly
         # equal roots the matching may permute them from one expansion to the next
         step = (np.full(n_b, np.inf) if previous is None
@@ -319,7 +435,9 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
         # and the caller polishes it by Newton when that exceeds the accuracy wanted
         moved = step * np.abs(lam) * np.where(stagnant, STAGNANT_ERROR, 1.0)
         previous_step = step
-        corrections = {}
+        if local is not None:  # a locked root keeps what the expansion that converged it said
+            moved, previous_step = np.where(locked, last_moved, moved), np.where(locked, last_step, step)
+            pending &= ~locked
         if iteration > 0:
             # a root that has just converged moved by its whole error in the last expansion (1e-5
             # to 1e-16 in one Newton step), so its step cannot say so, and confirming it by one more
@@ -327,7 +445,10 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
             # ask the estimate the caller takes anyway, on the vector after one more residual
             # inverse iteration with its group's kept LU (no new factorization)
             unsure = (eta < RESIDUAL_TOLERANCE) & ~(step < PROJECTED_STEP) & (pending | stagnant)
-            settled, corrections = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            if local is not None:
+                unsure &= ~locked
+            settled, solved, estimates = _settled(projection.mats, solves, groups, shifts, lam, X, R, unsure)
+            corrections.update(solved)
             pending &= ~settled
             moved[settled] = 0.0
         if not pending.any():
@@ -343,14 +464,29 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
                     return None
                 blocks.append(solved)
         else:
-            # inverse iteration at the current Ritz values (shared within a tight cluster)
-            D = projection.derivatives(lam, y)
-            for todo in _clusters(lam, np.flatnonzero(pending)):
-                solved = solves(band_shift(lam[todo]), D[:, todo])
-                if solved is None:
-                    return None
-                blocks.append(solved)
-        if projection.expand(np.hstack(blocks)) == 0:
+            # inverse iteration at the current Ritz values (shared within a tight cluster), or the
+            # corrections solved already for the roots nearly converged (CORRECTED)
+            cheap = pending & (estimates < CORRECTED * np.abs(lam)) & ~corrected
+            blocks = _newton_blocks(projection, solves, lam, y, pending & ~cheap)
+            if blocks is None:
+                return None
+            blocks += [np.stack([corrections[b] for b in np.flatnonzero(cheap).tolist()], axis=1)] if cheap.any() else []
+            corrected = cheap
+        added = projection.expand(np.hstack(blocks))
+        if added == 0 and corrected.any():
+            # the corrections lay in the basis already: Newton's directions for those roots
+            blocks = _newton_blocks(projection, solves, lam, y, corrected)
+            if blocks is None:
+                return None
+            added, corrected = projection.expand(np.hstack(blocks)), np.zeros(n_b, dtype=bool)
+        stopped = (eta < RESIDUAL_TOLERANCE) & ((step < PROJECTED_STEP) | (estimates < LOCKED * np.abs(lam)))
+        if local is not None:
+            stopped |= locked
+        if added and iteration > 0 and np.count_nonzero(~stopped) <= LOCAL_ROOTS and lam_all.size > 1:
+            # each may move by a tenth of its distance to the nearest other Ritz value of the last eig
+            local = np.flatnonzero(~stopped)
+            limit = 0.1 * np.sort(np.abs(lam_all[None, :] - lam[local][:, None]), axis=1)[:, 1]
+        if added == 0:
             # nothing new to add at this precision (every correction is below DEPENDENT of its
             # direction, or the basis spans the whole space): the Ritz pairs are as good as a
             # basis in double precision makes them, and the caller polishes those whose
@@ -366,12 +502,37 @@ def projected_roots(projection, solves, groups, predicted_coordinates, lam_predi
     return None
 
 
+def _padded(y, size):
+    """Coordinates ``y`` (p, k) in a basis grown to ``size`` columns (zeros in the new ones)."""
+    out = np.zeros((size, y.shape[1]), dtype=complex)
+    out[: y.shape[0]] = y
+    return out
+
+
+def _newton_blocks(projection, solves, lam, y, chosen):
+    """Newton's directions ``T(theta)^{-1} T'(theta) x`` of the ``chosen`` roots (one LU per cluster
+    of roots within SHARED), as a list of blocks, or None where an LU failed."""
+    if not chosen.any():
+        return []
+    chosen = np.flatnonzero(chosen)
+    D = dict(zip(chosen.tolist(), projection.derivatives(lam, y, chosen).T))
+    blocks = []
+    for todo in _clusters(lam, chosen):
+        solved = solves(band_shift(lam[todo]), np.stack([D[b] for b in todo], axis=1))
+        if solved is None:
+            return None
+        blocks.append(solved)
+    return blocks
+
+
 def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
-    """``(settled, corrections)``: which of the ``unsure`` roots have converged by
+    """``(settled, corrections, estimates)``: which of the ``unsure`` roots have converged by
     :func:`.sparse.error_estimate` on the corrected vector ``x - T(s_g)^{-1} r`` (below
-    PROJECTED_STEP relative), with the groups' kept LUs, and the corrections ``T(s_g)^{-1} r`` it
-    solved for, by branch (the caller's error estimate takes them again when these X and R are final)."""
+    PROJECTED_STEP relative), with the groups' kept LUs, the corrections ``T(s_g)^{-1} r`` it
+    solved for, by branch (the caller's error estimate takes them again when these X and R are final),
+    and the estimates (n_b,), infinite for the roots not asked."""
     settled = np.zeros(lam.size, dtype=bool)
+    estimates = np.full(lam.size, np.inf)
     corrections = {}
     for g, members in enumerate(groups):
         chosen = members[unsure[members]]
@@ -382,8 +543,9 @@ def _settled(mats, solves, groups, shifts, lam, X, R, unsure):
             continue
         estimate = error_estimate(mats, lam[chosen], X[:, chosen] - solved)
         settled[chosen] = estimate < PROJECTED_STEP * np.abs(lam[chosen])
+        estimates[chosen] = estimate
         corrections.update(zip(chosen.tolist(), solved.T))
-    return settled, corrections
+    return settled, corrections, estimates
 
 
 def _clusters(lam, indices):
@@ -473,7 +635,7 @@ class ProjectedStrategy:
         corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
         error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
         try:
-            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error)
+            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error, residuals=found.R)
         except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
             return None
         return lam, X.astype(self.vector_dtype), error, X, counts
