@@ -168,22 +168,15 @@ def _solved_with(monkeypatch, model, **constants):
         calls["local"] += found is not None
         return found
 
-    for name, value in constants.items():
-        monkeypatch.setattr(projected, name, value)
-    monkeypatch.setattr(projected.Projection, "roots", counted_roots)
-    monkeypatch.setattr(projected.Projection, "nearest_roots", counted_nearest)
-    problem = direct_problem(model, damping=0.005, solver="sparse")[0]
-    found = problem.solve(GRID)
-    for name in constants:
-        monkeypatch.setattr(projected, name, getattr(_DEFAULTS, name))
-    monkeypatch.setattr(projected.Projection, "roots", roots)
-    monkeypatch.setattr(projected.Projection, "nearest_roots", nearest)
+    with monkeypatch.context() as patched:  # undone on leaving: the next call starts from the defaults
+        for name, value in constants.items():
+            patched.setattr(projected, name, value)
+        patched.setattr(projected.Projection, "roots", counted_roots)
+        patched.setattr(projected.Projection, "nearest_roots", counted_nearest)
+        problem = direct_problem(model, damping=0.005, solver="sparse")[0]
+        found = problem.solve(GRID)
     assert problem.counts["projected"] == len(GRID)
     return problem, found, calls
-
-
-class _DEFAULTS:
-    CORRECTED, LOCAL_ROOTS = projected.CORRECTED, projected.LOCAL_ROOTS
 
 
 def _assert_dense_roots(problem, found, model):
