@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import uuid
+import warnings
 
 from .errors import AnalysisInputError
 
@@ -126,19 +127,33 @@ def _apply(function, shared, item):
     return function(shared, item)
 
 
+def _held(shared):
+    return shared
+
+
 class Pool:
     """``function(shared, item)`` for each item, serially or on a cluster's workers.
 
-    ``shared`` (a problem: a model and its assembled matrices) goes to every worker once
-    (``Client.scatter(broadcast=True)``) and stays there for every ``map``; each item travels
-    with its task, each result back.  Results keep the order of the items.  A task lost with a
-    worker is recomputed by Dask on another one (the shared data is on all of them).  Serially
-    (``client=None``) the same function runs on the same items in order, in this process.
+    ``shared`` (a problem: a model and its assembled matrices) is the result of a task of its own,
+    which the scheduler holds with its data: the workers fetch it where they need it and keep it for
+    every ``map``; each item travels with its task, each result back.  Results keep the order of the
+    items.  A task lost with a worker is recomputed by Dask on another one, and so is ``shared``
+    when the worker holding it is lost.  (Scattered data cannot be recomputed, and a broadcast does
+    not keep it everywhere: the scheduler's active memory manager drops the replicas no task waits
+    for, every 2 s by default, so a killed worker could take the only copy and Dask cancelled the
+    analysis, "lost scattered data".)  Serially (``client=None``) the same function runs on the
+    same items in order, in this process.
     """
 
     def __init__(self, client, shared):
         self.client, self.shared = client, shared
-        self._future = None if client is None else client.scatter(shared, broadcast=True, hash=False)
+        self._future = None
+        if client is not None:
+            with warnings.catch_warnings():
+                # "large object in the task graph": here on purpose, it is what makes it recomputable
+                warnings.filterwarnings("ignore", message=".*[Ll]arge object.*")
+                self._future = client.submit(_held, shared, key=f"{type(shared).__name__}-{uuid.uuid4().hex}",
+                                             pure=False)
 
     @property
     def workers(self) -> int:

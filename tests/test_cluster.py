@@ -297,3 +297,24 @@ def test_the_local_cluster_s_workers_keep_glibc_s_mmap_threshold_off_small_array
     with cluster.dask_client("local", n_workers=1) as client:
         environments = client.run(lambda: {name: os.environ.get(name) for name in cluster.WORKER_MALLOC})
     assert list(environments.values()) == [cluster.WORKER_MALLOC]
+
+
+def test_the_shared_problem_survives_the_loss_of_the_only_worker_holding_it(real_cluster, tmp_path):
+    """The scheduler's active memory manager keeps one copy of data no task waits for (every 2 s by
+    default): a broadcast problem soon lives on one worker only.  Killing that worker must not lose
+    it: the pool's tasks still run, on the other worker, with the same problem."""
+    client, workers = real_cluster
+    shared = np.arange(1000.0)
+    pool = cluster.Pool(client, shared)
+    np.testing.assert_array_equal(pool.map(operator.add, [1.0, 2.0])[1], shared + 2.0)
+    deadline = time.monotonic() + 30
+    while len(client.who_has([pool._future])[pool._future.key]) != 1 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    (holder,) = client.who_has([pool._future])[pool._future.key]
+    workers[holder].kill()
+    while len(client.nthreads()) != 1 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert len(client.nthreads()) == 1, _log_tail(tmp_path)
+    out = pool.map(operator.add, [3.0, 4.0], spread=True)
+    np.testing.assert_array_equal(out[0], shared + 3.0)
+    np.testing.assert_array_equal(out[1], shared + 4.0)
