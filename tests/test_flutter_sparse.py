@@ -96,3 +96,20 @@ def test_the_banded_ordering_is_a_symmetric_permutation_and_its_lu_solves_with_T
     condition = np.linalg.cond(T.toarray())
     assert np.linalg.norm(x - reference) <= 100 * condition * np.finfo(float).eps * np.linalg.norm(reference)
     assert np.linalg.norm(T @ x - B) <= 1e-12 * abs(T).max() * np.linalg.norm(x)
+
+
+@pytest.mark.parametrize("trans", ["T", "H"])
+def test_the_reordered_lu_solves_with_the_transpose_and_the_adjoint(trans):
+    """``ReorderedLU.solve(B, trans)`` solves ``T^T y = B`` and ``T^H y = B`` (the crossings' left
+    eigenvectors), checked by the residual of the defining equation."""
+    from flutterlab.flutter.sparse import ReorderedLU, factorize
+
+    pencil = direct_problem(cantilever(30), damping=0.005, solver="sparse")[0].pencil
+    values = pencil.mass_values(0.7)
+    shift = 0.02 + 1.3j
+    order = pencil.banded_order()[0]
+    T = pencil.T(shift, values)
+    adjoint = T.T if trans == "T" else T.conj().T
+    B = np.random.default_rng(5).standard_normal((pencil.n, 3)) + 1j
+    y = ReorderedLU(factorize(pencil.T_banded(shift, values), {"permc_spec": "NATURAL"}), order).solve(B, trans=trans)
+    assert np.linalg.norm(adjoint @ y - B) <= 1e-12 * abs(T).max() * np.linalg.norm(y)

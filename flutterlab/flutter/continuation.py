@@ -61,7 +61,7 @@ from .eigen import NEWTON_ITERATIONS as POLISH_ITERATIONS
 from .eigen import NEWTON_TOLERANCE, STAGNATION, newton_start
 from .matching import select_continuing
 from .roots import checked_roots
-from .sparse import RESIDUAL_TOLERANCE, backward_error, error_estimate
+from .sparse import RESIDUAL_TOLERANCE, ReorderedLU, backward_error, error_estimate
 
 #: A K is continued from the K before only this close (relative): the default grid's step is 10.8 %
 #: (41 points over a factor of 60), where the starts were measured; the re-solves' blocks join
@@ -168,11 +168,14 @@ class PencilNewton:
 
     ``mass_values``: those of ``Mt = M + A_ae(K)`` on the pattern; ``options``: SuperLU's
     (default SUPERLU_OPTIONS; ``{}`` for its own ordering and equilibration, the accurate choice for
-    the refinement of a crossing on a large model).
+    the polish of a root).  ``banded``: factorize ``P T P^T`` in the pencil's reverse Cuthill-McKee
+    order (:meth:`.sparse.SparsePencil.banded_order`, solved through :class:`.sparse.ReorderedLU`),
+    with ``options`` such as ``{"permc_spec": "NATURAL"}`` keeping that order (the crossings'
+    refinement on a large model, :func:`.onset._pencil_newton`).
     """
 
-    def __init__(self, pencil, mass_values, options=None):
-        self.pencil, self.mass_values = pencil, mass_values
+    def __init__(self, pencil, mass_values, options=None, banded=False):
+        self.pencil, self.mass_values, self.banded = pencil, mass_values, banded
         self.options = SUPERLU_OPTIONS if options is None else options
         # T(lambda) and T'(lambda) = 2 lambda Mt + C as two csc matrices whose values are
         # overwritten at each step: no sparse additions, conversions or format checks
@@ -182,11 +185,15 @@ class PencilNewton:
         self.factorizations, self.lu = 0, None
 
     def factorize(self, lam):
-        """The sparse LU of ``T(lam)`` (SUPERLU_OPTIONS); RuntimeError if exactly singular."""
+        """The sparse LU of ``T(lam)`` (``options``, ``banded``); RuntimeError if exactly singular."""
         pencil = self.pencil
-        np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._T.data)
-        self._T.data += pencil.Ks
-        lu = spla.splu(self._T, **self.options)
+        if self.banded:
+            lu = ReorderedLU(spla.splu(pencil.T_banded(lam, self.mass_values), **self.options),
+                             pencil.banded_order()[0])
+        else:
+            np.add(lam * lam * self.mass_values, lam * pencil.C, out=self._T.data)
+            self._T.data += pencil.Ks
+            lu = spla.splu(self._T, **self.options)
         self.factorizations += 1
         self.lu = lu
         return lu

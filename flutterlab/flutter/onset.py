@@ -70,6 +70,15 @@ SIGMA_CONVERGED = 1e-9
 SIGMA_RESOLVED = 1e-6
 #: The kind of an onset that is such a jump (:func:`unresolved`): what the tables and the verdict look for.
 UNRESOLVED_ONSET = "unresolved onset"
+#: SuperLU's options for the crossings' Newton (:func:`_pencil_newton`), which factorizes ``P T P^T`` in
+#: the pencil's reverse Cuthill-McKee order: NATURAL keeps that order, equilibration and partial
+#: pivoting stay on (without them, in the model's own order, the refinement lost accuracy on large
+#: models).  Against SuperLU's own ordering (COLAMD), one LU of T at 7,834 / 15,862 DOFs (multi-pylon
+#: bridges): L + U 101,409 / 208,264 nonzeros against 107,973 / 248,371, 10.5 / 21.7 ms against
+#: 11.4 / 27.8 (CPU, least of 7); the crossings of a run 6.3 / 43.2 s against 6.2 / 45.9 (the same LU
+#: counts; its solves cost about as much as before, and they are most of the rest).  The onsets moved
+#: by at most 1.1e-9 relative: what they move by between OpenBLAS kernels with either ordering.
+CROSSING_OPTIONS = {"permc_spec": "NATURAL"}
 #: A Newton-continued eigenvector must correlate with the branch's by this much (MAC).
 NEWTON_MAC = 0.9
 #: Halvings of a continuation step before the continuation gives up.
@@ -148,7 +157,7 @@ def _pencil_newton(problem, K, lam_guess, reference):
     took 135 LUs instead of 221, their onsets within 1.2e-13 of plain Newton's."""
     pencil = problem.pencil
     mass_values = pencil.mass_values(float(K))
-    newton = PencilNewton(pencil, mass_values, options={})  # SuperLU's ordering and equilibration
+    newton = PencilNewton(pencil, mass_values, options=CROSSING_OPTIONS, banded=True)
     mats, norms = pencil.coefficients(float(K), mass_values)
     return polished_pair(newton, lam_guess, reference, mats, norms), newton
 

@@ -211,11 +211,13 @@ def factorize(matrix, options=None):
 
 
 class ReorderedLU:
-    """The LU of ``P A P^T`` (``order``: P's rows) solving with A: ``A^{-1} B = P^T (P A P^T)^{-1} P B``."""
+    """The LU of ``P A P^T`` (``order``: P's rows) solving with A: ``A^{-1} B = P^T (P A P^T)^{-1} P B``,
+    and with ``A^T`` or ``A^H`` (``trans`` "T" or "H", as SuperLU's): ``(P A P^T)^H = P A^H P^T``, so
+    the same permutations."""
 
     def __init__(self, lu, order):
         self.lu, self.order = lu, order
         self.inverse = np.argsort(order)
 
-    def solve(self, B):
-        return self.lu.solve(np.ascontiguousarray(np.asarray(B)[self.order]))[self.inverse]
+    def solve(self, B, trans="N"):
+        return self.lu.solve(np.ascontiguousarray(np.asarray(B)[self.order]), trans=trans)[self.inverse]
