@@ -131,6 +131,19 @@ def _held(shared):
     return shared
 
 
+def _gathered(futures) -> list:
+    """The futures' results in their order, each fetched as soon as its task ends: a block of the
+    7,834-DOF sweep returns 15 MB of eigenvectors, and ``client.gather`` fetched all 165 MB only after
+    the last block, 0.2 s while both workers waited.  A task's error is raised as gather raises it."""
+    from distributed import as_completed
+
+    where = {future.key: i for i, future in enumerate(futures)}
+    results = [None] * len(futures)
+    for future, result in as_completed(futures, with_results=True):
+        results[where[future.key]] = result
+    return results
+
+
 class Pool:
     """``function(shared, item)`` for each item, serially or on a cluster's workers.
 
@@ -159,19 +172,24 @@ class Pool:
     def workers(self) -> int:
         return threads(self.client)
 
-    def map(self, function, items, name="flutterlab", spread=False):
+    def map(self, function, items, name="flutterlab", spread=None):
         """``[function(shared, item) for item in items]``; on a cluster one task per item, its key
         ``name-<call>-<index>`` (what a dashboard or a test watching the scheduler sees).
 
         ``spread``: the tasks are placed on the workers round robin (a loose restriction: a task
-        whose worker is gone runs on another).  For items of megabytes (a branch's vectors at every
-        K): left to the scheduler, the four continuation tasks of the 7,834-DOF bridge all ran on one
-        worker, one after the other, while the other worker waited.  The items still travel inside
-        their tasks: scattered to one worker each (as they were), an item was lost with its worker,
-        and Dask cancelled its task ("lost dependencies") instead of running it elsewhere."""
+        whose worker is gone runs on another); by default (None) when there are at most twice as many
+        tasks as worker threads.  Dask queues a larger group of tasks and hands them to the workers as
+        they free up; a smaller one it sends where its data is, and the shared problem is soon on one
+        worker only (the active memory manager drops the copies no task waits for): the two re-solves
+        of the 7,834-DOF sweep then ran on one worker, one after the other, while the other waited
+        4.3 s, and the four continuation tasks likewise.  The items still travel inside their tasks:
+        scattered to one worker each (as they were), an item was lost with its worker, and Dask
+        cancelled its task ("lost dependencies") instead of running it elsewhere."""
         items = list(items)
         if self.client is None:
             return [function(self.shared, item) for item in items]
+        if spread is None:
+            spread = len(items) <= 2 * self.workers
         call = uuid.uuid4().hex[:12]
         keys = [f"{name}-{call}-{i}" for i in range(len(items))]
         if spread:
@@ -181,7 +199,7 @@ class Pool:
                        for i, (item, key) in enumerate(zip(items, keys))]
         else:
             futures = self.client.map(_apply, [function] * len(items), [self._future] * len(items), items, key=keys)
-        return self.client.gather(futures)
+        return _gathered(futures)
 
     def release(self):
         if self._future is not None:

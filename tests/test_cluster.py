@@ -289,6 +289,27 @@ def test_spread_tasks_whose_worker_dies_run_on_another(real_cluster, tmp_path):
     assert outcome["result"] == [None] * 6 and len(client.nthreads()) == 1
 
 
+def _worker_after(shared, seconds):
+    import distributed
+
+    time.sleep(seconds)
+    return distributed.get_worker().address
+
+
+def test_a_few_tasks_are_spread_over_the_workers_though_the_problem_is_on_one(inproc):
+    """Dask queues a group of more than twice as many tasks as worker threads and balances it; a
+    smaller group it sends where its data is.  With the shared problem on one worker (as the active
+    memory manager leaves it), every task of such a group ran there while the other worker waited
+    (the two re-solves of a sweep).  Pool.map spreads a group that small over the workers."""
+    import distributed
+
+    pool = cluster.Pool(inproc, np.arange(10.0))
+    distributed.wait(pool._future)
+    assert len(inproc.who_has([pool._future])[pool._future.key]) == 1
+    assert len(set(pool.map(_worker_after, [0.3] * 4, name="flutterlab-few"))) == 2
+    pool.release()
+
+
 def test_the_local_cluster_s_workers_keep_glibc_s_mmap_threshold_off_small_arrays():
     """Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also pins glibc's mmap threshold
     at 128 KiB: the direct solver's dense blocks were then mapped and unmapped at every use, and 2 workers were
