@@ -19,12 +19,14 @@ from flutterlab.flutter.direct import direct_problem
 from flutterlab.flutter.eigen import companion_roots, newton_eigenpair, pair_error
 from flutterlab.flutter.sparse import ERROR_SAFETY, RESIDUAL_TOLERANCE, backward_error
 
-from test_flutter_direct import cantilever
+from test_flutter_direct import MODEL, cantilever
 
 onset = sys.modules["flutterlab.flutter.onset"]
 direct_module = sys.modules["flutterlab.flutter.direct"]
 #: Consecutive K of one block, as the default grid spaces them (about 10 % apart).
 BLOCK = np.geomspace(0.5, 1.0, 8)
+#: The default grid of the three-span bridge (B = 31 m): 41 K over a factor of 60, steps of 10.8 %.
+GRID = np.geomspace(np.pi / 30, 2 * np.pi, 41)
 
 
 @pytest.fixture(scope="module")
@@ -221,6 +223,62 @@ def test_each_check_sends_the_k_to_arnoldi(problem, monkeypatch, setting, why):
     assert counts["arpack"] == 3 and counts["continued"] == 0
     for j, found in enumerate(arnoldi_roots(problem, BLOCK[:3])):
         np.testing.assert_array_equal(eigen.lam[j], found[0])
+
+
+@pytest.fixture(scope="module")
+def three_span():
+    from flutterlab.fem import read_model
+
+    return direct_problem(read_model(MODEL.parent / "three_span_cable_stayed.json"), solver="sparse")[0]
+
+
+def test_a_prediction_that_moves_to_another_root_takes_that_root(three_span):
+    """Three-span bridge, no structural damping, K = 1.10 -> 1.22 -> 1.35 of the default grid: the
+    prediction of branch 1 lies between two roots 2 rad/s apart, and the Arnoldi search's matching
+    moves the branch from one to the other at 1.22 (the continued root is losing its prediction).
+    Newton from the prediction itself finds the other root, which the block takes (and continues
+    from at 1.35) instead of an Arnoldi search: the roots are Arnoldi's at every K."""
+    K = GRID[23:26]
+    reference = arnoldi_roots(three_span, K)
+    # the reference's branch 1 changes root at 1.22: far more than a continued root may move
+    assert abs(reference[1][0][1] - reference[0][0][1]) > continuation.MAX_MOVE * abs(reference[1][0][1])
+    eigen, counts = three_span.solve_block(K)
+    assert counts["arpack"] == 1 and counts["continued"] == 2  # before: K = 1.22 searched ("losing its prediction")
+    for j in range(len(K)):
+        np.testing.assert_allclose(eigen.lam[j], reference[j][0], rtol=1e-10, atol=0)
+
+
+def test_a_moved_prediction_is_taken_only_nearer_and_better(three_span, monkeypatch):
+    """moved_prediction takes the root Newton finds from the prediction only within SAFE_COST of it,
+    matching better than the continued root, and not the continued root itself; else the K goes to
+    Arnoldi."""
+    K = GRID[23:25]
+    k = float(K[1])
+    lam_p, shapes = block_inputs(three_span, K)
+    reference = arnoldi_roots(three_span, K)[1]
+    strategy = three_span.continuation
+    newton = PencilNewton(three_span.pencil, three_span.pencil.mass_values(k))
+    b, moved_to = 1, reference[0][1]
+    cost = continuation.match_cost(reference[0][b:b + 1], reference[1][:, b:b + 1], lam_p[1][b:b + 1],
+                                   shapes[1][:, b:b + 1])[0]
+    found = strategy.moved_prediction(newton, lam_p[1][b], shapes[1][:, b], moved_to * 1.01, cost + 0.01)
+    assert found is not None and found[0] == pytest.approx(moved_to, rel=1e-11)
+    for lam, cost_continued in ((moved_to * 1.01, cost - 0.01), (moved_to, cost + 0.01)):  # worse, or the same root
+        assert strategy.moved_prediction(newton, lam_p[1][b], shapes[1][:, b], lam, cost_continued) is None
+    # within 4.2 % of the prediction (and the root left at 6.9 %): beyond SAFE_COST = 3 %, Arnoldi's
+    monkeypatch.setattr(continuation, "SAFE_COST", 0.03)
+    eigen, counts = three_span.solve_block(K)
+    assert counts["arpack"] == 2 and strategy.failures[0][1] == f"losing its prediction (branch {b})"
+    np.testing.assert_array_equal(eigen.lam[1], reference[0])
+
+
+def test_the_root_a_prediction_left_stays_a_candidate_of_the_matching():
+    lam_p = np.array([1j, 2j])
+    X = np.eye(3, 2, dtype=complex)
+    lam = np.array([1.1j, 2j])  # branch 0 moved to a root 10 % from its prediction ...
+    assert ContinuationStrategy.unsafe(lam, X, X, lam_p, X) == ""
+    left = [(1.01j, X[:, 0])]  # ... leaving one 1 % from it, with the same shape: the matching takes that
+    assert ContinuationStrategy.unsafe(lam, X, X, lam_p, X, left) == "not the prediction's matching"
 
 
 def test_eigenvalue_derivative_is_the_finite_difference(problem):

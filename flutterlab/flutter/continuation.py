@@ -41,7 +41,10 @@ other, so the results are bitwise the same on a cluster):
 - every root's shape correlates with its prediction's (MAC at least :data:`PREDICTION_MAC`), and
   no branch whose root lies far from its prediction (:data:`SAFE_COST`) matches it worse than at
   the K before, and none has a natural root not followed nearer its prediction than its own root:
-  there a root Newton does not follow may be overtaking it;
+  there a root Newton does not follow may be overtaking it -- unless Newton from the prediction
+  itself lands on a root within SAFE_COST of it that matches it better
+  (:meth:`ContinuationStrategy.moved_prediction`): the prediction moved to that root, which the
+  branch then takes, the root it left staying a candidate of the final matching;
 - the backward error of every pair is below :data:`.sparse.RESIDUAL_TOLERANCE`.
 
 Every accepted root then passes :func:`.roots.checked_roots` (the error estimate
@@ -96,10 +99,12 @@ PREDICTION_MAC = 0.5
 #: root, one Newton does not follow, may match it better now, and the Arnoldi search decides.
 #: (Measured on the three-span bridge: between K = 1.10 and 1.22 the prediction of one branch moves
 #: to another root, the continued root 7 % away and its cost rising from 0.153 to 0.161, the other's
-#: falling to 0.10.  The strongly damped branches of the 20-element cantilever match their
-#: predictions loosely by shape (MAC 0.9) but within 0.3 % in eigenvalue, their costs rising by up
-#: to 3x from K to K, and keep their roots: Arnoldi finds the same at every K.)  So is a branch
-#: with a natural root not followed nearer its prediction than its own root.
+#: falling to 0.10; Newton from the prediction lands on that one, 4.2 % away, and the branch takes
+#: it, :meth:`ContinuationStrategy.moved_prediction`, where the K went to Arnoldi before.  The
+#: strongly damped branches of the 20-element cantilever match their predictions loosely by shape
+#: (MAC 0.9) but within 0.3 % in eigenvalue, their costs rising by up to 3x from K to K, and keep
+#: their roots: Arnoldi finds the same at every K.)  So is a branch with a natural root not
+#: followed nearer its prediction than its own root (that one always goes to Arnoldi).
 SAFE_COST = 0.05
 #: "Rising": by more than this factor (the loosely followed branches' costs drift by a few tenths of a
 #: per cent from K to K; the change above rose by 5 %).
@@ -376,12 +381,16 @@ class ContinuationStrategy:
                 counts["continued"] += 1
             drift = found[0] - lam_p[j]
             # the truncation error's slope in K: only across a continued step, where each column is
-            # the same root on both sides (an Arnoldi search may hand a column to another root)
+            # the same root on both sides (an Arnoldi search may hand a column to another root; so
+            # does a prediction that moved to another root, :meth:`moved_prediction`)
+            slope = turn = None
+            if continued:
+                slope = (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"])
+                turn = _turn(previous, found[1], float(k))
+                slope[self.moved], turn[:, self.moved] = 0, 0
             previous = {"K": float(k), "lam": found[0], "X": found[1], "lam_p": lam_p[j], "shapes_p": shapes_p[j],
                         "drift": drift, "order": None, "cost": match_cost(found[0], found[1], lam_p[j], shapes_p[j]),
-                        "slope": None if not continued else
-                        (drift - previous["drift"][previous["order"]]) / (float(k) - previous["K"]),
-                        "turn": None if not continued else _turn(previous, found[1], float(k))}
+                        "slope": slope, "turn": turn}
             parts.append(found)
         return parts
 
@@ -430,6 +439,7 @@ class ContinuationStrategy:
         settled = (error_estimate(mats, start, X0) <= NEWTON_TOLERANCE * np.abs(start)) & \
             (backward_error(mats, norms, start, X0) < RESIDUAL_TOLERANCE)
         cost_before = previous["cost"][starts[2]]
+        self.moved, left = [], []  # branches whose prediction moved to another root; the roots they left
         # the checks of one branch right after its Newton: a failing K costs only the branches before
         for b in np.flatnonzero(~settled):
             pair = newton.solve(start[b], X0[:, b], tolerance=SWEEP_TOLERANCE, reuse=True)
@@ -451,10 +461,19 @@ class ContinuationStrategy:
                 return self._fail(f"not identified by its prediction (branch {b}: MAC {mac_p:.3g})")
             cost = (1.0 - mac_p) + abs(lam_p[b] - lam[b]) / abs(lam_p[b])  # match_cost of this branch
             distance = abs(lam[b] - lam_p[b])
-            if (distance > SAFE_COST * abs(lam_p[b]) and cost > COST_RISE * cost_before[b]) or \
-                    np.any(np.abs(self.others - lam_p[b]) < distance):
+            if np.any(np.abs(self.others - lam_p[b]) < distance):
                 return self._fail(f"losing its prediction (branch {b})")
-        why = self.unsafe(lam, X, X0, lam_p, shapes_p)
+            if distance > SAFE_COST * abs(lam_p[b]) and cost > COST_RISE * cost_before[b]:
+                # the prediction may have moved to another root: the one Newton finds from the
+                # prediction itself, if it lies within SAFE_COST and matches better (else Arnoldi)
+                pair = self.moved_prediction(newton, lam_p[b], shapes_p[:, b], lam[b], cost)
+                if pair is None:
+                    return self._fail(f"losing its prediction (branch {b})")
+                left.append((lam[b], X[:, b]))  # the continued root: the matching below must not prefer it
+                lam[b], X[:, b] = pair
+                X0[:, b] = shapes_p[:, b]  # the branch's start is its prediction now
+                self.moved.append(b)
+        why = self.unsafe(lam, X, X0, lam_p, shapes_p, left)
         if why:
             return self._fail(why)
         if not np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE):
@@ -479,9 +498,11 @@ class ContinuationStrategy:
         return polish
 
     @staticmethod
-    def unsafe(lam, X, X0, lam_p, shapes_p) -> str:
+    def unsafe(lam, X, X0, lam_p, shapes_p, left=()) -> str:
         """Which check on the found roots as a whole fails ("" if none): each shape continues its
-        start, no two branches share a root, the prediction's matching picks them in branch order."""
+        start, no two branches share a root, the prediction's matching picks them in branch order,
+        also with the roots in ``left`` (``[(lambda, x)]``, those branches' predictions moved from:
+        :meth:`moved_prediction`) among the candidates."""
         n_b = len(lam)
         mac_start = np.abs(np.einsum("ib,ib->b", X0.conj(), X)) ** 2
         if np.any(mac_start < CONTINUATION_MAC):
@@ -491,6 +512,32 @@ class ContinuationStrategy:
         if np.any(close):
             b, c = np.argwhere(close)[0]
             return f"two branches on one root (branches {b} and {c})"
+        if left:
+            lam = np.concatenate([lam, [pair[0] for pair in left]])
+            X = np.column_stack([X] + [pair[1] for pair in left])
         if not np.array_equal(select_continuing(lam, X, lam_p, shapes_p), np.arange(n_b)):
             return "not the prediction's matching"
         return ""
+
+    def moved_prediction(self, newton, lam_p, shape_p, lam, cost):
+        """The root a branch's prediction ``(lam_p, shape_p)`` moved to from the continued root ``lam``
+        (its cost against the prediction ``cost``, rising beyond SAFE_COST), or None: Newton's from the
+        prediction itself, taken where the assignment would take it as surely as a continued root
+        (within SAFE_COST of the prediction, MAC at least PREDICTION_MAC, no natural root not followed
+        nearer) and only if it matches the prediction better than ``lam`` (the root left is then
+        among the candidates of the final matching, :meth:`unsafe`).  (Three-span bridge,
+        K = 1.10 -> 1.22: the prediction of branch 1 between two roots 2 rad/s apart; the continued
+        one at 6.9 % and a cost of 0.161, Newton from the prediction in 3 LUs on the other, at 4.2 %
+        and 0.102: the one the Arnoldi search assigns, to 1e-12.)"""
+        pair = newton.solve(lam_p, shape_p, tolerance=SWEEP_TOLERANCE, reuse=True)
+        if pair is None or not np.all(np.isfinite(pair[1])):
+            return None
+        root, x = pair[0], pair[1]
+        distance = abs(root - lam_p)
+        mac = abs(np.vdot(shape_p, x)) ** 2
+        if abs(root - lam) <= DISTINCT * abs(root) or distance > SAFE_COST * abs(lam_p) or mac < PREDICTION_MAC \
+                or np.any(np.abs(self.others - lam_p) < distance):
+            return None
+        if not (1.0 - mac) + distance / abs(lam_p) < cost:
+            return None
+        return root, x
