@@ -259,6 +259,11 @@ def test_deck_stations_and_section_matrices():
     np.testing.assert_allclose(S[1, :3], [0, 1, 0])
     with pytest.raises(ModelError, match="not a deck node"):
         asm.deck_section_matrix(999)
+    # all stations' matrices at once, in the stations' order (the turning node's axis is the mean one)
+    together = asm.deck_section_matrices
+    assert together.shape == (4, 3, 6) and not together.flags.writeable
+    for k, node in enumerate(nodes):
+        np.testing.assert_array_equal(together[k], asm.deck_section_matrix(node))
 
 
 def test_aero_bases_are_the_sum_of_element_matrices():

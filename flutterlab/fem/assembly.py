@@ -456,6 +456,15 @@ class Assembly:
             self._station_direction.setdefault(node, (direction, deck, neighbours[node][0][1].up))
         return pd.DataFrame(rows)
 
+    @cached_property
+    def deck_section_matrices(self) -> np.ndarray:
+        """``S`` (stations, 3, 6) of :meth:`deck_section_matrix` at every row of :meth:`deck_stations`,
+        formed once (the natural modes' deck shapes and the predictor's need them all: 993 nodes cost
+        0.12 s each time at 7,834 DOFs); read-only."""
+        matrices = np.array([self.deck_section_matrix(node) for node in self._stations["node"]]).reshape(-1, 3, 6)
+        matrices.flags.writeable = False
+        return matrices
+
     def deck_section_matrix(self, node_id) -> np.ndarray:
         """``S`` (3 x 6): ``(h, p, alpha) = S q_node`` at a deck node (:func:`~flutterlab.conventions.nodal_section_matrix`)."""
         self._stations  # noqa: B018 - builds the station directions

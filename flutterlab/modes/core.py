@@ -510,9 +510,11 @@ def _assembly_deck_shapes(asm, phi: np.ndarray) -> DeckShapes:
     full = np.asarray(asm.expand(phi))
     node = _column(stations, "node", "node_id")
     values = np.zeros((3, len(stations), phi.shape[1]))
+    section = getattr(asm, "deck_section_matrices", None)
     for k, node_id in enumerate(node):
         first = asm.dof_index(node_id, "ux")
-        values[:, k, :] = np.asarray(asm.deck_section_matrix(node_id)) @ full[first:first + 6, :]
+        S = section[k] if section is not None else np.asarray(asm.deck_section_matrix(node_id))
+        values[:, k, :] = S @ full[first:first + 6, :]
     deck = _column(stations, "deck", "deck_index")
     xyz = stations[["x", "y", "z"]].to_numpy(dtype=float) if {"x", "y", "z"} <= set(stations.columns) else None
     mass, inertia = _column(stations, "mass"), _column(stations, "inertia")
