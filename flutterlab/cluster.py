@@ -10,7 +10,8 @@ studies of :mod:`flutterlab.uncertainty` all go through it.
 - a ``distributed.Client`` -- any cluster, e.g. ``Client("tcp://scheduler:8786")``;
 - an address string ``"tcp://host:port"`` (a Client is opened on it for the call);
 - ``"local"`` -- a ``LocalCluster`` of ``n_workers`` single-threaded worker *processes* for the
-  call (processes, not threads: SuperLU and LAPACK hold the GIL);
+  call (processes of one thread each: SuperLU and LAPACK release the GIL, but a problem's counters
+  and caches would be shared by the threads of one process);
 - ``"serial"`` -- this process, no Dask;
 - ``None`` -- the caller's default: serial for one analysis (``direct``, ``in_wind``), the active
   client or else a LocalCluster for a study.
