@@ -105,6 +105,24 @@ def test_eigen_solve_is_the_generalized_problem_of_eqs_16_17():
     assert np.all(lam[0].imag > 0)
 
 
+@pytest.mark.parametrize("layout", ["C", "F"])
+def test_mac_is_the_squared_modulus_of_the_inner_product_of_unit_vectors(layout):
+    """Against the definition, one pair at a time, for stacks (the tracking's) and single matrices,
+    C-ordered (the real-view product) or not (the complex one)."""
+    rng = np.random.default_rng(11)
+    left = rng.standard_normal((3, 40, 5)) + 1j * rng.standard_normal((3, 40, 5))
+    right = rng.standard_normal((3, 40, 4)) + 1j * rng.standard_normal((3, 40, 4))
+    left, right = (v / np.linalg.norm(v, axis=1, keepdims=True) for v in (left, right))
+    left, right = (np.asarray(v, order=layout) for v in (left, right))
+    mac = mac_matrix(left, right)
+    assert mac.shape == (3, 5, 4)
+    for k in range(3):
+        for b in range(5):
+            for c in range(4):
+                assert mac[k, b, c] == pytest.approx(abs(np.vdot(left[k, :, b], right[k, :, c])) ** 2, rel=1e-13)
+    np.testing.assert_allclose(mac_matrix(left[1], right[1]), mac[1], rtol=1e-13)
+
+
 def test_mac_is_one_for_parallel_and_zero_for_orthogonal_vectors():
     e = np.eye(3, dtype=complex)
     v = np.stack([e[:, 0] * np.exp(0.7j), e[:, 1]], axis=1)

@@ -16,7 +16,19 @@ from scipy.optimize import linear_sum_assignment
 
 
 def mac_matrix(left, right) -> np.ndarray:
-    """MAC between every column of ``left`` and of ``right`` (unit columns), (..., n, m)."""
+    r"""MAC between every column of ``left`` and of ``right`` (unit columns), (..., n, m).
+
+    ``|l^H r|^2`` with ``l^H r = (l_r^T r_r + l_i^T r_i) + i (l_r^T r_i - l_i^T r_r)``: for C-ordered
+    complex stacks, one real product of their real views (columns ``[re, im]`` interleaved), the
+    same multiply-adds as the complex product and no conjugated copy of ``left`` (the tracking's
+    stack of every K's vectors: 0.5 GB at 23,890 DOFs, on top of the two the sweep holds)."""
+    left, right = np.asarray(left), np.asarray(right)
+    if left.dtype == right.dtype == np.complex128 and left.ndim >= 2 and right.ndim >= 2 \
+            and left.flags.c_contiguous and right.flags.c_contiguous:
+        gram = np.swapaxes(left.view(np.float64), -1, -2) @ right.view(np.float64)
+        real = gram[..., ::2, ::2] + gram[..., 1::2, 1::2]
+        imaginary = gram[..., ::2, 1::2] - gram[..., 1::2, ::2]
+        return real * real + imaginary * imaginary
     return np.abs(np.conj(np.swapaxes(left, -1, -2)) @ right) ** 2
 
 
