@@ -14,7 +14,7 @@ import sys
 import pytest
 
 from flutterlab.app.command import main
-from flutterlab.app.workflow import buffeting_inputs, read_inputs
+from flutterlab.app.workflow import analyse, buffeting_inputs, read_inputs, verdict
 from flutterlab.buffeting import buffeting, design_summary
 from flutterlab.wind import read_wind
 from flutterlab.derivatives import FlutterDerivatives
@@ -402,6 +402,61 @@ def test_version_and_examples_in_the_help(capsys):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         assert f"flutterlab {command} " in capsys.readouterr().out.split("example:")[1]
+
+
+def _airfoil_with_table(tmp_path, K):
+    """The cantilevered airfoil with its deck naming a CSV of the 8 usual derivatives (Theodorsen's, at
+    the reduced frequencies ``K``; the other 10 are zero for a thin airfoil), as a user's model names its
+    wind-tunnel table."""
+    import numpy as np
+
+    names = ["H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4"]
+    values = FlutterDerivatives.theodorsen().evaluate(np.asarray(K))
+    columns = [["H1", "H2", "H3", "H4", "H5", "H6", "P1", "P2", "P3", "P4", "P5", "P6",
+                "A1", "A2", "A3", "A4", "A5", "A6"].index(name) for name in names]
+    table = tmp_path / "eight.csv"
+    table.write_text("K," + ",".join(names) + "\n" + "".join(
+        f"{float(k)!r}," + ",".join(repr(float(v)) for v in row[columns]) + "\n" for k, row in zip(K, values)))
+    data = json.loads(AIRFOIL.read_text())
+    for deck in data["decks"].values():
+        deck["derivatives"] = table.name
+    model = tmp_path / "airfoil.json"
+    model.write_text(json.dumps(data))
+    return model
+
+
+def test_the_table_rules_reach_the_tables_a_model_names(tmp_path, capsys):
+    """--missing and --extrapolate apply to the derivative table a model's deck names, not only to a
+    --derivatives file (issue 23: the 8-derivative table, the usual wind-tunnel output, is refused
+    otherwise, and an extrapolation asked for was silently not applied)."""
+    import numpy as np
+
+    K_flutter = direct(read_model(AIRFOIL), progress=False).critical.K
+    # measured only above the flutter frequency's K: the critical state lies below the table
+    model = _airfoil_with_table(tmp_path, np.geomspace(1.3 * K_flutter, 4 * K_flutter, 8))
+    status, _, err = run(["flutter", "--model", model, "--quiet"], capsys)
+    assert status == 1 and "--missing zero" in err
+    status, out, err = run(["check", model, "--missing", "zero"], capsys)
+    assert status == 0 and "INVALID" not in out, out + err
+    # within the table: no flutter, and the way to search further named with options that exist
+    status, out, err = run(["flutter", "--model", model, "--missing", "zero", "--quiet"], capsys)
+    assert status == 0, err
+    assert "no flutter" in out and "not excluded" in out
+    assert "--extrapolate hold (or linear) with --K KMIN,KMAX" in out
+    # extrapolated on a grid reaching lower K: the library's result, with the caveat beside it
+    grid = f"{0.5 * K_flutter!r},{4 * K_flutter!r}"
+    status, out, err = run(["flutter", "--model", model, "--missing", "zero", "--extrapolate", "linear",
+                            "--K", grid, "--quiet"], capsys)
+    assert status == 0, err
+    extrapolated = read_model(model, missing="zero", extrapolate="linear")
+    assert extrapolated.decks[0].derivatives.extrapolate == "linear"
+    expected = direct(extrapolated, K=np.geomspace(0.5 * K_flutter, 4 * K_flutter, 41), progress=False).critical
+    assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    assert expected.K < 1.3 * K_flutter
+    assert "caution: the critical K" in out and "extrapolated derivatives" in out and "linear rule beyond" in out
+    # the report's answer carries the same caveat
+    inputs = read_inputs(model_file=model, missing="zero", extrapolate="linear")
+    assert "**Caveat**: the critical K" in verdict(analyse(inputs, K=grid, progress=False), inputs)
 
 
 def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):

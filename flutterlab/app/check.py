@@ -37,7 +37,7 @@ def check_file(path, missing="error", extrapolate="raise") -> list[str]:
         raise FlutterlabError(f"{path}: give a derivative table (.csv) or a modes, section or model file (.json)")
     data = _json_object(path)
     if data.get("format") == "flutterlab-model" or "nodes" in data or "elements" in data:
-        return _check_model(path)
+        return _check_model(path, missing, extrapolate)
     if "modes" in data or "deck_nodes" in data:
         return _check_modes(path, "modes")
     if "mass" in data or "omega" in data:
@@ -106,8 +106,8 @@ def _check_modes(path, kind) -> list[str]:
 CHECK_MODES = 8
 
 
-def _check_model(path) -> list[str]:
-    model = flutterlab.read_model(path)
+def _check_model(path, missing="error", extrapolate="raise") -> list[str]:
+    model = flutterlab.read_model(path, missing=missing, extrapolate=extrapolate)
     asm = flutterlab.assemble(model)
     lines = [f"{path}: flutterlab model, {len(model.nodes)} nodes, {len(model.beams)} beams, "
              f"{len(model.cables)} cables, {len(model.rigid_links)} rigid links, {len(model.masses)} point masses, "

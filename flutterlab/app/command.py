@@ -206,7 +206,7 @@ def run_flutter(args) -> int:
     result = workflow.analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K,
                               progress=not args.quiet)
     print("\n".join(workflow.describe_inputs(inputs, result)))
-    print("\n".join(workflow.describe_result(result)))
+    print("\n".join(workflow.describe_result(result, inputs=inputs)))
     if args.out:
         for path in workflow.write_outputs(result, args.out):
             print(f"wrote {path}")

@@ -26,7 +26,7 @@ from ..fem import assemble, modal, read_model
 from ..flutter.direct import direct
 from ..flutter.multimode import multimode
 from ..flutter.onset import UNRESOLVED_ONSET
-from ..flutter.result import limiting_branch
+from ..flutter.result import limiting_branch, partial_search
 from ..modes import Modes
 from .check import CSV_UNITS  # the units of the tables, shared with `flutterlab check`
 
@@ -140,7 +140,8 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
     dpath = Path(derivatives_file) if derivatives_file else None
     if kind == "model":
 
-        model = read_model(path)
+        # the table rules reach the decks' own tables too, when no --derivatives replaces them
+        model = read_model(path, missing=missing, extrapolate=extrapolate)
         inputs = Inputs(kind, path, derivatives, dpath, model=model)
         if derivatives is not None:
             for deck in model.decks:
@@ -206,9 +207,15 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
         what = "section model" if inputs.kind == "section" else "modes"
         lines.append(f"{what} {inputs.path}: {len(inputs.modes)} modes ({', '.join(inputs.modes.labels)}), "
                      f"B = {inputs.modes.B_ref:g} m")
-    if inputs.derivatives is not None:
-        lo, hi = inputs.derivatives.K_range
-        lines.append(f"derivatives {inputs.derivatives_path}: measured K = {lo:.4g}..{hi:.4g}")
+    for source, table, to_analysis in derivative_tables(inputs):
+        if not table.is_analytic:
+            lo, hi = table.K_range
+            lines.append(f"derivatives {source}: measured K = {lo:.4g}..{hi:.4g}"
+                         + (f" (K of the analysis: {lo * to_analysis:.4g}..{hi * to_analysis:.4g})"
+                            if to_analysis != 1 else "")
+                         + ("" if table.extrapolate == "raise" else f"; beyond it: {table.extrapolate} rule"))
+        elif inputs.derivatives is None:
+            lines.append(f"derivatives {source}")
     lines += inputs.notes
     if result is not None and result.inputs:
         for name, unit in (("rho", " kg/m^3"), ("damping", "")):
@@ -218,6 +225,48 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
     if result is not None and len(result.modal_damping):
         lines.append(_damping_line(result))
     return lines
+
+
+def derivative_tables(inputs: Inputs) -> list[tuple[str, object, float]]:
+    """``(source, FlutterDerivatives, to_analysis)`` of each table the analysis uses: the one read with
+    the structure, or each deck's (a table a --derivatives file replaces is not listed).  ``to_analysis``
+    turns the table's K into the analysis' (a deck's K is on its own width, the analysis' on the first
+    deck's: K_analysis = K_deck B_ref / B_deck)."""
+    if inputs.kind != "model":
+        return [] if inputs.derivatives is None else [(str(inputs.derivatives_path), inputs.derivatives, 1.0)]
+    decks = [deck for deck in inputs.model.decks if deck.derivatives is not None]
+    if not decks:
+        return []
+    B_ref = inputs.model.decks[0].B
+    if inputs.derivatives is not None:
+        return [(str(inputs.derivatives_path), inputs.derivatives, B_ref / decks[0].B)]
+    seen, tables = set(), []
+    for deck in decks:
+        key = (id(deck.derivatives), deck.B)
+        if key not in seen:
+            seen.add(key)
+            tables.append((deck.source or deck.name or "deck", deck.derivatives, B_ref / deck.B))
+    return tables
+
+
+def extrapolated_at_critical(inputs: Inputs, result) -> str | None:
+    """A sentence when the critical state lies where a derivative table was extrapolated (beyond its
+    measured K, by the --extrapolate rule): the speed then rests on derivatives nobody measured."""
+    c = result.critical
+    if c is None:
+        return None
+    outside = []
+    for source, table, to_analysis in derivative_tables(inputs):
+        if table.is_analytic:
+            continue
+        lo, hi = (to_analysis * k for k in table.K_range)
+        if not lo * (1 - 1e-9) <= c.K <= hi * (1 + 1e-9):
+            outside.append(f"{source} (measured K = {lo:.4g}..{hi:.4g}, {table.extrapolate} rule beyond)")
+    if not outside:
+        return None
+    return (f"the critical K = {c.K:.4f} lies outside the measured range of the flutter derivatives of "
+            f"{'; '.join(outside)}: the critical state rests on extrapolated derivatives, which a table "
+            "measured at that K would have to confirm")
 
 
 #: Modes whose damping ratio the console lists (the table in result.modal_damping has them all).
@@ -235,9 +284,16 @@ def _damping_line(result) -> str:
     return f"{what}: {items}{more}"
 
 
-def verdict(result) -> str:
+def verdict(result, inputs: Inputs | None = None) -> str:
     """The answer first, in one sentence of Markdown: the flutter speed, frequency and mode, or up to
-    which speed no branch was found to flutter (every branch searched that far)."""
+    which speed no branch was found to flutter (every branch searched that far); with ``inputs``, a
+    critical state on extrapolated derivatives says so (:func:`extrapolated_at_critical`)."""
+    answer = _verdict(result)
+    caveat = None if inputs is None else extrapolated_at_critical(inputs, result)
+    return answer if caveat is None else f"{answer} **Caveat**: {caveat}."
+
+
+def _verdict(result) -> str:
     c = result.critical
     jumps = result.onsets[result.onsets["kind"] == UNRESOLVED_ONSET] if len(result.onsets) else result.onsets
     if len(jumps) and (c is None or jumps["U"].min() < c.U):
@@ -267,12 +323,18 @@ def mode_name(result, label) -> str:
     return f"mode {int(numbers[label])} ({label})" if label in numbers else str(label)
 
 
-def describe_result(result, max_onsets: int = 6) -> list[str]:
-    """Plain lines: the critical state (or the solver's message), the participating modes, the onsets."""
+def describe_result(result, max_onsets: int = 6, inputs: Inputs | None = None) -> list[str]:
+    """Plain lines: the critical state (or the solver's message), the participating modes, the onsets;
+    with ``inputs``, whether the critical state rests on extrapolated derivatives."""
     c = result.critical
     unresolved = len(result.onsets) and (result.onsets["kind"] == UNRESOLVED_ONSET).any()
     if c is None and not unresolved:
-        return [f"no flutter: {result.message}"]
+        lines = [f"no flutter: {result.message}"]
+        if inputs is not None and partial_search(result.searched) and any(
+                not table.is_analytic and table.extrapolate == "raise" for _, table, _ in derivative_tables(inputs)):
+            lines.append("  on the command line, --extrapolate hold (or linear) with --K KMIN,KMAX reaching lower K\n"
+                         "  searches higher, on extrapolated derivatives")
+        return lines
     if c is None:
         lines = [f"no onset resolved: {result.message.partition('note:')[0].rstrip().rstrip(';')}"]
     else:
@@ -282,6 +344,9 @@ def describe_result(result, max_onsets: int = 6) -> list[str]:
             f"  interpolated linearly between the two K around the sign change: U = {c.U_interp:.4f} m/s, "
             f"omega = {c.omega_interp:.4f} rad/s",
         ]
+        caveat = None if inputs is None else extrapolated_at_critical(inputs, result)
+        if caveat is not None:
+            lines.append(f"  caution: {caveat}")
     modes = participating(result) if c is not None else []
     if len(modes):
         shares = ", ".join(f"{row.mode} {row.label} {row.mass_weighted:.2f}" for row in modes.itertuples())

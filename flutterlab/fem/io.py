@@ -58,8 +58,9 @@ class _Context:
         return list(enumerate(value))
 
 
-def _load_derivatives(spec, base: Path, where: str, ctx: _Context):
-    """A FlutterDerivatives from ``"theodorsen"`` or a CSV path relative to the JSON file."""
+def _load_derivatives(spec, base: Path, where: str, ctx: _Context, table_rules: dict):
+    """A FlutterDerivatives from ``"theodorsen"`` or a CSV path relative to the JSON file, read with
+    ``table_rules`` (``missing``, ``extrapolate``: :meth:`FlutterDerivatives.from_csv`)."""
     if spec is None:
         return None
     if not isinstance(spec, str):
@@ -69,11 +70,15 @@ def _load_derivatives(spec, base: Path, where: str, ctx: _Context):
     path = (base / spec).resolve()
     if not path.is_file():
         raise ctx.error(where, f"derivatives file {spec!r} not found (looked for {path})")
-    return ctx.run(where, FlutterDerivatives.from_csv, path)
+    return ctx.run(where, FlutterDerivatives.from_csv, path, **table_rules)
 
 
-def read_model(path) -> Model:
-    """Read a :class:`Model` from a JSON file (schema in data/README.md)."""
+def read_model(path, missing="error", extrapolate="raise") -> Model:
+    """Read a :class:`Model` from a JSON file (schema in data/README.md).
+
+    ``missing`` and ``extrapolate`` apply to the derivative tables the decks name, as in
+    :meth:`FlutterDerivatives.from_csv`: absent columns refused or taken as zero, and the rule
+    beyond a table's measured K (the thin-airfoil ``"theodorsen"`` needs neither)."""
     where, data = _validate.read_json(path, "read_model", ModelError, "a model file")
     path = Path(where)
     ctx = _Context(path)
@@ -85,7 +90,7 @@ def read_model(path) -> Model:
     model = ctx.run("gravity", Model, gravity=data.get("gravity", (0.0, 0.0, -9.81)))
     _read_nodes(model, data, ctx)
     sections = _read_sections(data, ctx)
-    decks = _read_decks(data, path.parent, ctx)
+    decks = _read_decks(data, path.parent, ctx, {"missing": missing, "extrapolate": extrapolate})
     _read_elements(model, data, sections, decks, ctx)
     for k, entry in ctx.items(data, "rigid_links"):
         where = f"rigid_links[{k}]"
@@ -125,7 +130,7 @@ def _read_sections(data: dict, ctx: _Context) -> dict[str, Section]:
     return out
 
 
-def _read_decks(data: dict, base: Path, ctx: _Context) -> dict[str, Deck]:
+def _read_decks(data: dict, base: Path, ctx: _Context, table_rules: dict) -> dict[str, Deck]:
     decks = data.get("decks", {})
     if not isinstance(decks, dict):
         raise ctx.error("decks", "expected an object of named decks")
@@ -133,7 +138,7 @@ def _read_decks(data: dict, base: Path, ctx: _Context) -> dict[str, Deck]:
     for name, entry in decks.items():
         where = f"decks[{name!r}]"
         ctx.obj(entry, where, {"B", "derivatives", "wind"}, {"B"})
-        derivatives = _load_derivatives(entry.get("derivatives"), base, where, ctx)
+        derivatives = _load_derivatives(entry.get("derivatives"), base, where, ctx, table_rules)
         source = entry.get("derivatives")
         if source is not None and source.strip().lower() != "theodorsen":
             source = str((base / source).resolve())  # absolute, so to_json can write it relative anywhere

@@ -299,6 +299,13 @@ def limiting_branch(ranges):
     return ranges.loc[ranges["U_max"].idxmin()] if len(ranges) else None
 
 
+def partial_search(ranges) -> bool:
+    """Whether some branch was searched to a lower speed than the others reached (its frequency left
+    the derivative table sooner): "no flutter" then holds only up to that branch's highest speed."""
+    limiting = limiting_branch(ranges)
+    return limiting is not None and float(limiting["U_max"]) < 0.999 * float(ranges["U_max"].max())
+
+
 def _no_flutter_verdict(where, ranges) -> str:
     """'No flutter', and up to which speed that holds on every branch: the lowest of the branches'
     highest searched speeds, on the branch that has it (``result.searched`` has them all)."""
@@ -307,7 +314,7 @@ def _no_flutter_verdict(where, ranges) -> str:
         return f"no branch becomes unstable for {where}"
     high = float(limiting["U_max"])
     name = f"the branch of {limiting['mode']}" if limiting["mode"] else f"branch {int(limiting['branch'])}"
-    if high >= 0.999 * float(ranges["U_max"].max()):
+    if not partial_search(ranges):
         return f"no branch becomes unstable for {where}"
     # on three lines, so that neither a console nor a notebook page has to scroll sideways
     return (f"no branch becomes unstable for {where};\n"
