@@ -459,6 +459,28 @@ def test_the_table_rules_reach_the_tables_a_model_names(tmp_path, capsys):
     assert "**Caveat**: the critical K" in verdict(analyse(inputs, K=grid, progress=False), inputs)
 
 
+def test_the_caveat_takes_each_decks_width():
+    """A deck narrower than the first sees the analysis' K scaled by its width (K_deck = K B_deck / B_ref):
+    the caveat compares the critical K with each table's range in the analysis' K."""
+    from types import SimpleNamespace
+
+    from flutterlab.app.workflow import Inputs, derivative_tables, extrapolated_at_critical
+
+    table = FlutterDerivatives.from_csv(STOREBAELT, extrapolate="hold")
+    lo, hi = table.K_range
+    decks = [SimpleNamespace(B=30.0, derivatives=table, source="main.csv", name="main"),
+             SimpleNamespace(B=15.0, derivatives=table, source="main.csv", name="approach"),
+             SimpleNamespace(B=30.0, derivatives=FlutterDerivatives.theodorsen(), source="theodorsen", name="plate")]
+    inputs = Inputs("model", DATA, model=SimpleNamespace(decks=decks))
+    assert [(source, scale) for source, _, scale in derivative_tables(inputs)] == \
+        [("main.csv", 1.0), ("main.csv", 2.0), ("theodorsen", 1.0)]
+    at = lambda K: SimpleNamespace(critical=SimpleNamespace(K=K))  # noqa: E731
+    assert extrapolated_at_critical(inputs, at(3 * lo)) is None  # within both decks' ranges (lo..hi, 2lo..2hi)
+    caveat = extrapolated_at_critical(inputs, at(1.1 * hi))  # beyond the main deck's, within the approach's
+    assert caveat is not None and f"{hi:.4g}" in caveat and f"{2 * hi:.4g}" not in caveat and "hold rule" in caveat
+    assert extrapolated_at_critical(inputs, SimpleNamespace(critical=None)) is None
+
+
 def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):
     """The hints of the two errors the issue found: each names something a user can give."""
     import inspect

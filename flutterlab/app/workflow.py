@@ -229,17 +229,15 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
 
 def derivative_tables(inputs: Inputs) -> list[tuple[str, object, float]]:
     """``(source, FlutterDerivatives, to_analysis)`` of each table the analysis uses: the one read with
-    the structure, or each deck's (a table a --derivatives file replaces is not listed).  ``to_analysis``
-    turns the table's K into the analysis' (a deck's K is on its own width, the analysis' on the first
-    deck's: K_analysis = K_deck B_ref / B_deck)."""
+    modes or a section; for a model, each deck's (a --derivatives file has replaced them all), once per
+    deck width.  ``to_analysis`` turns the table's K into the analysis' (a deck's K is on its own width,
+    the analysis' on the first deck's: K_analysis = K_deck B_ref / B_deck)."""
     if inputs.kind != "model":
         return [] if inputs.derivatives is None else [(str(inputs.derivatives_path), inputs.derivatives, 1.0)]
     decks = [deck for deck in inputs.model.decks if deck.derivatives is not None]
     if not decks:
         return []
     B_ref = inputs.model.decks[0].B
-    if inputs.derivatives is not None:
-        return [(str(inputs.derivatives_path), inputs.derivatives, B_ref / decks[0].B)]
     seen, tables = set(), []
     for deck in decks:
         key = (id(deck.derivatives), deck.B)
