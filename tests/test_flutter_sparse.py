@@ -35,6 +35,74 @@ def test_shift_invert_finds_the_dense_roots_nearest_the_shift(problem):
     assert np.all(backward_error(mats, norms, lam, X) < RESIDUAL_TOLERANCE)
 
 
+def test_a_search_for_most_roots_is_the_dense_solve(problem, monkeypatch):
+    """k of at least a quarter of the 2n roots: every root of the dense companion matrix, nearest the
+    shift first (ARPACK is not called: its restarts with nearly 2n vectors took minutes at 236 DOFs)."""
+    import flutterlab.flutter.arnoldi as arnoldi
+
+    n = problem.n
+    k = int(np.ceil(arnoldi.DENSE_SEARCH_FRACTION * 2 * n))
+
+    def no_arpack(*args, **kwargs):
+        raise AssertionError("ARPACK called for a search of most roots")
+
+    monkeypatch.setattr(arnoldi.spla, "eigs", no_arpack)
+    roots = shift_invert(problem.pencil, K, 1.5j, k)
+    mass, damping, stiffness = (m.toarray() for m in roots.mats)
+    dense, _ = companion_roots(mass[None], damping, stiffness)
+    assert len(roots.lam) == 2 * n
+    distance = np.abs(roots.lam - 1.5j)
+    assert np.all(np.diff(distance) >= 0)
+    nearest = dense[0][np.argsort(np.abs(dense[0] - 1.5j))[:k]]
+    assert np.all(np.abs(roots.lam[:k, None] - nearest[None, :]).min(axis=1) < 1e-12 * np.abs(roots.lam[:k]))
+    followed = roots.lam[:k]
+    assert np.all(backward_error(roots.mats, roots.norms, followed, roots.X[:, :k]) < RESIDUAL_TOLERANCE)
+    monkeypatch.undo()
+    # one below the quarter: ARPACK's search, the same roots
+    fewer = shift_invert(problem.pencil, K, 1.5j, k - 1)
+    assert np.all(np.abs(fewer.lam[:, None] - nearest[None, : k - 1]).min(axis=1) < 1e-9 * np.abs(fewer.lam))
+
+
+def test_predictions_far_from_every_root_still_give_verified_roots():
+    """A deck 10,000 times too wide (its width in the wrong unit) is still an input: it draws the
+    plausibility warning, and the searches, whose predictions lie far from every root, end in verified
+    roots (ARPACK's ArpackError escaped on some BLAS kernels)."""
+    from flutterlab.errors import FlutterlabWarning
+    from flutterlab.flutter import direct
+
+    model = cantilever(8)
+    model.decks[0].B *= 1e4
+    for K in (0.1, 3.0):
+        with pytest.warns(FlutterlabWarning, match="implausible"):
+            result = direct(model, K=np.array([K, 1.1 * K]), solver="sparse", progress=False)
+        assert np.isfinite(result.branches["omega"]).all()
+
+
+def test_a_search_arpack_fails_is_solved_densely_or_named(monkeypatch):
+    """ARPACK failing to converge: on a small model the dense companion solve takes the search (the
+    same roots: the same onset), on a large one a flutterlab error names K and the shift."""
+    import scipy.sparse.linalg as spla
+
+    import flutterlab.flutter.arnoldi as arnoldi
+    from flutterlab.flutter import direct
+    from flutterlab.flutter.sparse import SolverError
+
+    model = cantilever(8)
+    grid = np.geomspace(0.3, 2.0, 12)
+    reference = direct(model, K=grid, solver="sparse", progress=False).critical
+
+    def failing(*args, **kwargs):
+        raise spla.ArpackNoConvergence("ARPACK error -1: No convergence", np.empty(0), np.empty((0, 0)))
+
+    monkeypatch.setattr(spla, "eigs", failing)
+    dense = direct(model, K=grid, solver="sparse", progress=False).critical
+    assert dense.mode == reference.mode
+    assert dense.U == pytest.approx(reference.U, rel=1e-9) and dense.omega == pytest.approx(reference.omega, rel=1e-9)
+    monkeypatch.setattr(arnoldi, "DENSE_SEARCH_DOF", 10)
+    with pytest.raises(SolverError, match=r"sparse solve at K = .*: shift-invert Arnoldi found no \d+ roots near s ="):
+        direct(model, K=grid, solver="sparse", progress=False)
+
+
 def test_every_root_of_the_sweep_satisfies_eq_14(problem):
     eigen = problem.solve(np.array([0.4, K, 1.6]))
     assert eigen.lam.shape == (3, problem.n_branches)

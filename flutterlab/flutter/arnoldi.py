@@ -50,6 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from .eigen import companion_roots
 from .matching import assignment_cost, mac_matrix, select_continuing
 from .roots import band_shift, branch_groups, checked_roots
 from .sparse import SolverError, SparsePencil, factorize
@@ -78,6 +79,14 @@ MISSED_MAC = 0.1
 OWN_SEARCH_ROOTS = 6
 #: Vectors of one root with a QR diagonal below this (relative) do not span its eigenspace.
 DEPENDENT = 1e-6
+#: A search for at least this fraction of all 2n roots, on a model of at most DENSE_SEARCH_DOF DOFs,
+#: takes every root of the dense companion matrix instead (:func:`dense_nearest`), as does a search
+#: ARPACK fails to converge on such a model (larger: a SolverError naming K and the shift).  ARPACK restarts
+#: with a basis of nearly 2n vectors cost a dense Hessenberg QR each, and on a model whose predictions
+#: place the branches far from the roots (B = 25 km for 25 m: the enlargements grew k to the whole
+#: problem) one search at 236 DOFs took 180 s, where the dense solve of all 472 roots takes 0.2 s.
+DENSE_SEARCH_FRACTION = 0.25
+DENSE_SEARCH_DOF = 1_500
 
 
 @dataclass(frozen=True)
@@ -120,7 +129,7 @@ class ArnoldiStrategy:
         groups = branch_groups(lam_p)
         ks = [None] * len(groups)
         found = [None] * len(groups)
-        for _ in range(ENLARGEMENTS + 1):
+        for enlargement in range(ENLARGEMENTS + 1):
             for g, members in enumerate(groups):
                 if found[g] is not None:
                     continue
@@ -136,8 +145,12 @@ class ArnoldiStrategy:
             for g, members in enumerate(groups):
                 shift, reach = found[g].shift, found[g].reach
                 # each branch's root must lie strictly inside the disk its group searched completely
-                if ks[g] < 2 * self.n - 2 and np.abs(lam_c[pick[members]] - shift).max() >= reach * (1 - 1e-9):
-                    ks[g], found[g], complete = int(np.ceil(1.5 * ks[g])) + EXTRA_ROOTS, None, False
+                # (all roots but a pair, ARPACK's most, or every root, the dense search's, fill it)
+                if len(found[g].lam) < 2 * self.n - 2 and \
+                        np.abs(lam_c[pick[members]] - shift).max() >= reach * (1 - 1e-9):
+                    ks[g], complete = int(np.ceil(1.5 * ks[g])) + EXTRA_ROOTS, False
+                    if enlargement < ENLARGEMENTS:
+                        found[g] = None  # searched again, wider; after the last pass its roots stand
             if complete:
                 break
         lam, X = self._recover_missed(K, lam_p, shapes_p, lam_c[pick], X[:, pick])
@@ -211,10 +224,13 @@ def damped_roots(omega, a0, a1) -> np.ndarray:
 
 
 def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None):
-    """The k roots of Eq. (14) at K nearest ``shift``: :class:`ShiftedRoots`."""
+    """The k roots of Eq. (14) at K nearest ``shift``: :class:`ShiftedRoots` (densely, :func:`dense_nearest`,
+    when k is DENSE_SEARCH_FRACTION of all 2n roots or more on a model of at most DENSE_SEARCH_DOF DOFs)."""
     n = pencil.n
     mt_values = pencil.mass_values(K)
     mats, norms = pencil.coefficients(K)
+    if n <= DENSE_SEARCH_DOF and k >= DENSE_SEARCH_FRACTION * 2 * n:
+        return dense_nearest(mats, norms, shift, k)
     lu = factorize(pencil.T(shift, mt_values))
     if lu is None:
         lu = factorize(pencil.T(shift * (1 + 1e-7), mt_values))
@@ -233,8 +249,25 @@ def shift_invert(pencil: SparsePencil, K: float, shift: complex, k: int, v0=None
     op = spla.LinearOperator((2 * n, 2 * n), matvec=apply, dtype=complex)
     k = int(min(k, 2 * n - 2))
     ncv = int(min(2 * n, max(int(NCV_FACTOR * k) + 1, k + 20)))
-    nu, Z = spla.eigs(op, k=k, which="LM", v0=v0, ncv=ncv, tol=ARPACK_TOLERANCE, maxiter=50 * k)
+    try:
+        nu, Z = spla.eigs(op, k=k, which="LM", v0=v0, ncv=ncv, tol=ARPACK_TOLERANCE, maxiter=50 * k)
+    except spla.ArpackError as error:  # ArpackNoConvergence too
+        if n <= DENSE_SEARCH_DOF:
+            return dense_nearest(mats, norms, shift, k)
+        raise SolverError(f"sparse solve at K = {K:.6g}: shift-invert Arnoldi found no {k} roots near "
+                          f"s = {complex(shift):.6g} ({error}); the wind forces may dwarf the structure's "
+                          "(check the deck width and the masses for their units)") from None
     lam = shift + 1.0 / nu
     X = Z[:n]
     X = X / np.linalg.norm(X, axis=0)
     return ShiftedRoots(complex(shift), lam, X, mats, norms)
+
+
+def dense_nearest(mats, norms, shift: complex, k: int) -> ShiftedRoots:
+    """Every root of Eq. (14), of the dense companion matrix of ``mats = (Mt, C, K_s)``
+    (:func:`.eigen.companion_roots`), nearest ``shift`` first: what :func:`shift_invert` returns when a
+    search asks for most of them (the k asked for and the rest: the dense solve has them all)."""
+    mt, c, ks = (m.toarray() for m in mats)
+    lam, X = companion_roots(mt[None], c, ks)
+    nearest = np.argsort(np.abs(lam[0] - shift), kind="stable")
+    return ShiftedRoots(complex(shift), lam[0][nearest], X[0][:, nearest], mats, norms)
