@@ -81,6 +81,24 @@ def test_projected_and_arpack_paths_find_the_same_roots(monkeypatch):
     assert _relative_gap(roots, reference).max() < 1e-8
 
 
+def test_the_lus_of_a_projected_attempt_that_falls_back_are_counted(monkeypatch):
+    """``problem.counts["factorizations"]`` holds every LU the projected path made, those of a K it
+    gave up on (left to Arnoldi) too: each is counted where it is made (ShiftedSolves)."""
+    made = []
+    factor = projected.ShiftedSolves._factor
+
+    def counted(self, shift):
+        made.append(shift)
+        return factor(self, shift)
+
+    monkeypatch.setattr(projected.ShiftedSolves, "_factor", counted)
+    monkeypatch.setattr(projected, "PROJECTED_ITERATIONS", 1)
+    problem = direct_problem(cantilever(30), damping=0.005, solver="sparse")[0]
+    problem.solve(GRID)
+    assert problem.counts["arpack"] > 0  # some K gave up after one expansion
+    assert problem.counts["factorizations"] == len(made) > 0
+
+
 def test_the_flutter_onset_of_a_degenerate_deck_is_the_dense_one():
     """Three identical spans: three torsion modes at one frequency, which the matching may
     permute from one expansion to the next; the onset is the dense solver's."""

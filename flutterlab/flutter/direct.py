@@ -258,7 +258,7 @@ class DirectProblem:
             if anchor is not None:
                 warm = np.asarray(anchors.vectors[anchor], dtype=complex)
             solved_K = k
-            found = self.projected.solve(k, lam_p[j], y_p[j], warm) if self.projecting else None
+            found = self.projected.solve(k, lam_p[j], y_p[j], warm, counts) if self.projecting else None
             if found is None:  # a small model, or the projection did not converge
                 counts["arpack"] += 1
                 found = self.arnoldi.solve(k, lam_p[j], self.predictor.shapes_of(y_p[j:j + 1])[0])
