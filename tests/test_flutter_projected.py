@@ -99,6 +99,35 @@ def test_the_lus_of_a_projected_attempt_that_falls_back_are_counted(monkeypatch)
     assert problem.counts["factorizations"] == len(made) > 0
 
 
+def test_two_branches_on_one_root_send_the_k_to_arnoldi(monkeypatch):
+    """Each branch continues a root of its own: a projected solve that ends with two branches on one
+    root (same eigenvalue, parallel vectors) has lost a root, and Arnoldi's complete search solves
+    that K; a double root's two branches (independent vectors) are not one root twice."""
+    from flutterlab.flutter.roots import one_root_twice
+
+    rng = np.random.default_rng(0)
+    X = rng.standard_normal((40, 3)) + 1j * rng.standard_normal((40, 3))
+    lam = np.array([-0.1 + 2.0j, -0.1 + 2.0j, -0.2 + 3.0j])
+    assert one_root_twice(lam, X) is None  # a double root, two independent vectors
+    same = X.copy()
+    same[:, 1] = (1 + 2j) * X[:, 0]
+    assert one_root_twice(lam, same) == (0, 1)
+    assert one_root_twice(lam * np.array([1, 1 + 1e-5, 1]), same) is None  # two roots
+
+    checked = projected.checked_roots
+
+    def onto_one_root(*args, **kwargs):
+        lam, X, error = checked(*args, **kwargs)
+        lam[1], X[:, 1] = lam[0], X[:, 0]  # as Newton carrying branch 1 onto branch 0's root
+        return lam, X, error
+
+    monkeypatch.setattr(projected, "checked_roots", onto_one_root)
+    problem = direct_problem(cantilever(30), damping=0.005, solver="sparse")[0]
+    eigen = problem.solve(GRID)
+    assert problem.counts["projected"] == 0 and problem.counts["arpack"] == len(GRID)
+    assert all(one_root_twice(lam, X) is None for lam, X in zip(eigen.lam, eigen.vectors))
+
+
 def test_the_flutter_onset_of_a_degenerate_deck_is_the_dense_one():
     """Three identical spans: three torsion modes at one frequency, which the matching may
     permute from one expansion to the next; the onset is the dense solver's."""

@@ -64,7 +64,7 @@ import numpy as np
 from ..errors import ModelError
 from .eigen import companion_roots
 from .matching import select_continuing
-from .roots import band_shift, branch_groups, checked_roots
+from .roots import band_shift, branch_groups, checked_roots, one_root_twice
 from .sparse import RESIDUAL_TOLERANCE, ReorderedLU, SolverError, backward_error, error_estimate, factorize, times as _times
 
 #: A projected root has converged when its backward error is below RESIDUAL_TOLERANCE and its
@@ -640,6 +640,8 @@ class ProjectedStrategy:
         try:
             lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error, residuals=found.R)
         except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
+            lam = None
+        if lam is None or one_root_twice(lam, X) is not None:  # or two branches ended on one root
             if counts is not None:
                 counts["factorizations"] += solves.factorizations
             return None

@@ -36,6 +36,27 @@ def band_shift(lam) -> complex:
     return complex(lam.real.mean(), 0.5 * (lam.imag.min() + lam.imag.max()))
 
 
+#: Two branches whose roots agree to this (relative) ...
+SAME_ROOT = 1e-7
+#: ... with vectors this parallel (MAC) are on one root; a double root's branches have independent ones.
+SAME_SHAPE = 0.99
+
+
+def one_root_twice(lam, X) -> tuple[int, int] | None:
+    """Two branches on one root, ``(a, b)``, or None.  Each branch continues a root of its own, so two
+    on one (Newton carrying a poorly converged pair onto its neighbour's root) have lost a root."""
+    lam = np.asarray(lam)
+    close = np.abs(lam[:, None] - lam[None, :]) <= SAME_ROOT * np.maximum(np.abs(lam)[:, None], 1e-300)
+    pairs = np.argwhere(np.triu(close, 1))
+    if not len(pairs):
+        return None
+    unit = X / np.linalg.norm(X, axis=0)
+    for a, b in pairs:
+        if abs(np.vdot(unit[:, a], unit[:, b])) ** 2 >= SAME_SHAPE:
+            return int(a), int(b)
+    return None
+
+
 def checked_roots(mats, norms, lam, X, K, error=None, polish=None, residuals=None):
     """The roots with their error estimates, every one verified.
 
