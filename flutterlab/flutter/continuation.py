@@ -183,8 +183,9 @@ class PencilNewton:
         self.pencil, self.mass_values, self.banded = pencil, mass_values, banded
         self.options = SUPERLU_OPTIONS if options is None else options
         # T(lambda) and T'(lambda) = 2 lambda Mt + C as two csc matrices whose values are
-        # overwritten at each step: no sparse additions, conversions or format checks
-        self._T = pencil.matrix(np.array(mass_values, dtype=complex))
+        # overwritten at each step: no sparse additions, conversions or format checks (banded: T is
+        # gathered into the pencil's ordering at each LU instead, so no value array of it is kept)
+        self._T = None if banded else pencil.matrix(np.array(mass_values, dtype=complex))
         self._derivative = pencil.matrix(np.array(mass_values, dtype=complex))
         self._stacked = None  # [Mt; C; K_s], on the first step on a kept LU
         self.factorizations, self.lu = 0, None
