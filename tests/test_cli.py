@@ -481,6 +481,24 @@ def test_the_caveat_takes_each_decks_width():
     assert extrapolated_at_critical(inputs, SimpleNamespace(critical=None)) is None
 
 
+def test_the_reports_outcome_keeps_a_wrapped_sentence_in_one_paragraph():
+    """The console wraps a message into lines; the report joins them again, and gives each of its
+    parts (";" at a line's end) a paragraph: no sentence is cut into paragraphs mid-way."""
+    from flutterlab.app.workflow import message_markdown
+
+    message = ("no branch becomes unstable for K in [0.57, 1.26] (U from 20 to 2038 m/s);\n"
+               "  but each branch is searched at its own speeds, the branch of V-A-1 from 20 to 45 m/s only:\n"
+               "  flutter above 45 m/s is not excluded (to search higher: a derivative table that reaches lower K,\n"
+               "  or an explicit extrapolation)")
+    paragraphs = message_markdown(message).split("\n\n")
+    assert paragraphs == [
+        "no branch becomes unstable for K in [0.57, 1.26] (U from 20 to 2038 m/s);",
+        "but each branch is searched at its own speeds, the branch of V-A-1 from 20 to 45 m/s only: flutter above "
+        "45 m/s is not excluded (to search higher: a derivative table that reaches lower K, or an explicit "
+        "extrapolation)"]
+    assert message_markdown("flutter at U = 43.5 m/s") == "flutter at U = 43.5 m/s"
+
+
 def test_every_hint_names_an_option_or_a_key_that_exists(tmp_path, capsys):
     """The hints of the two errors the issue found: each names something a user can give."""
     import inspect

@@ -314,6 +314,13 @@ def _verdict(result) -> str:
     return f"**No flutter found**: {result.message}"
 
 
+def message_markdown(message: str) -> str:
+    """A solver's message as Markdown paragraphs: its parts (ending in ";" at a line's end) one
+    paragraph each, the lines it is wrapped into for a console joined again."""
+    parts = message.split(";\n")
+    return "\n\n".join(" ".join(part.split()) + (";" if k < len(parts) - 1 else "") for k, part in enumerate(parts))
+
+
 def mode_name(result, label) -> str:
     """A branch as a user reads it: the number (from 1) and label of the mode it continues,
     ``"mode 9 (T-S-1)"``, the numbers those of ``check`` and of the modes file."""
