@@ -227,6 +227,9 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     assert html.count("data:image/png;base64") >= 3          # derivatives, shapes, V-g: embedded
     assert "<script" not in html                              # nothing fetched from a CDN
     assert "In-wind response" in html and "p-k: flutter at" in html   # the p-k diagram ran
+    assert "outside the table" in html and "Scanlan" in html          # ... with how its table reads
+    participation = html[html.index("Participation of the structural modes"):html.index("In-wind response")]
+    assert "omega (rad/s)" in participation and "phase (deg)" in participation  # units in the headers
     # one numbering (issue 23): a branch is named by its mode, never by its 0-based index
     assert f"on the branch of {expected.mode}" in html and "on branch" not in html and "(branch " not in html
     # ... and the onsets' table gives each its mode's number from 1 and its label, as the console does
@@ -250,6 +253,18 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     summary = design_summary(modes, 30.0, factor=1.2)
     assert f"U_f / U_ref = {summary.U_f:.4g} / 30 = {summary.margin:.3f}" in section
     assert (tmp_path / "tables" / "rms.csv").exists()
+
+
+def test_a_models_report_explains_no_p_k_table_it_does_not_show(tmp_path, capsys):
+    """A finite-element model's report has no in-wind table: it says so in a sentence, without the
+    paragraphs that explain how that table reads."""
+    page = tmp_path / "report.html"
+    status, _, err = run(["report", "--quiet", "--model", AIRFOIL, "-o", page], capsys)
+    assert status == 0, err
+    html = page.read_text(encoding="utf-8")
+    section = html[html.index("In-wind response"):html.index("Buffeting response")]
+    assert "The in-wind (p-k) analysis of a finite-element model is not part of this report." in section
+    assert "outside the table" not in section and "Scanlan" not in section and "<pre" not in section
 
 
 def test_report_on_bad_input_fails_before_a_kernel_starts(tmp_path, capsys):

@@ -372,6 +372,14 @@ def describe_result(result, max_onsets: int = 6, inputs: Inputs | None = None) -
     return lines
 
 
+#: How the report's in-wind table reads (shown with it, where the p-k ran).
+PK_TABLE_READING = (
+    "Each branch has p-k roots only where its frequency gives a K inside the derivative table. A branch "
+    "with a high frequency leaves the table at low speed, and one with a low frequency at high speed. "
+    "Beyond that the root is \"outside the table\", not unconverged. A branch that the air damps beyond "
+    "critical has no oscillatory p-k root, and is marked \"overdamped\". The last three columns show where "
+    "the p-k and K-sweep damping ratios differ most.")
+
 #: What the report says about the p-k damping beside the K sweep's (its in-wind section).
 PK_AND_K_SWEEP = (
     "The two methods solve the same equations with the self-excited forces written differently. The K "
