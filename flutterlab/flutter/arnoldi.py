@@ -84,7 +84,8 @@ DEPENDENT = 1e-6
 #: ARPACK fails to converge on such a model (larger: a SolverError naming K and the shift).  ARPACK restarts
 #: with a basis of nearly 2n vectors cost a dense Hessenberg QR each, and on a model whose predictions
 #: place the branches far from the roots (B = 25 km for 25 m: the enlargements grew k to the whole
-#: problem) one search at 236 DOFs took 180 s, where the dense solve of all 472 roots takes 0.2 s.
+#: problem) one search at 236 DOFs took 180 s on a shared machine, where the dense solve of all 472
+#: roots takes 0.2 s.
 DENSE_SEARCH_FRACTION = 0.25
 DENSE_SEARCH_DOF = 1_500
 
