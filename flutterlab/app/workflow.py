@@ -214,7 +214,7 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
                          + (f" (K of the analysis: {lo * to_analysis:.4g}..{hi * to_analysis:.4g})"
                             if to_analysis != 1 else "")
                          + ("" if table.extrapolate == "raise" else f"; beyond it: {table.extrapolate} rule"))
-        elif inputs.derivatives is None:
+        else:  # analytic (a model's "theodorsen" deck): nothing measured, nothing extrapolated
             lines.append(f"derivatives {source}")
     lines += inputs.notes
     if result is not None and result.inputs:

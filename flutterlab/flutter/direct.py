@@ -265,8 +265,6 @@ class DirectProblem:
             else:
                 counts["projected"] += 1
                 warm = found[3]
-                for name, count in found[4].items():
-                    counts[name] += count
             parts.append(found)
         return Eigen(K, np.stack([p[0] for p in parts]), np.stack([p[1] for p in parts]),
                      np.stack([p[2] for p in parts])), counts

@@ -606,12 +606,12 @@ class ProjectedStrategy:
         self._hermitian = (False,) + tuple(_is_symmetric(m) for m in (damping, stiffness))
 
     def solve(self, K, lam_p, y_p, warm=None, counts=None):
-        """``(lam, X, error, X_warm, counts)`` of the followed branches at K (``lam_p`` (n_b,)
-        predicted, ``y_p`` their modal coordinates; ``warm`` (n, n_b) the roots of the K solved
-        before, or None), or None when the iteration does not converge (then shift-invert Arnoldi
-        solves this K).  ``X_warm`` is the warm start of the next K, ``counts`` the expansions and
-        sparse LUs it took.  ``counts`` (a dict, optional): the sparse LUs of an attempt that did not
-        converge are added to its "factorizations" (at 39,946 DOFs one such K took 75)."""
+        """``(lam, X, error, X_warm)`` of the followed branches at K (``lam_p`` (n_b,) predicted,
+        ``y_p`` their modal coordinates; ``warm`` (n, n_b) the roots of the K solved before, or
+        None), or None when the iteration does not converge (then shift-invert Arnoldi solves this
+        K).  ``X_warm`` is the warm start of the next K.  ``counts`` (a dict with "expansions" and
+        "factorizations", optional): the expansions and sparse LUs it took are added to it, the LUs
+        of an attempt that gave up too (at 39,946 DOFs one such K took 75)."""
         mt_values = self.pencil.mass_values(K)
         mats, norms = self.pencil.coefficients(K, mt_values)
         groups = branch_groups(lam_p)
@@ -630,19 +630,17 @@ class ProjectedStrategy:
             found = projected_roots(projection, solves, groups, coordinates, lam_p, select_continuing)
         except ModelError:  # the reduced mass singular: let Arnoldi solve this K
             found = None
-        if found is None:
-            if counts is not None:
-                counts["factorizations"] += solves.factorizations
-            return None
-        counts = {"expansions": found.expansions, "factorizations": solves.factorizations}
-        corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
-        error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
-        try:
-            lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error, residuals=found.R)
-        except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
-            lam = None
-        if lam is None or one_root_twice(lam, X) is not None:  # or two branches ended on one root
-            if counts is not None:
-                counts["factorizations"] += solves.factorizations
-            return None
-        return lam, X.astype(self.vector_dtype), error, X, counts
+        lam = None
+        if found is not None:
+            corrected = corrected_vectors(solves, groups, found.shifts, found.X, found.R, found.corrections)
+            error = np.maximum(error_estimate(mats, found.lam, corrected), found.moved)
+            try:
+                lam, X, error = checked_roots(mats, norms, found.lam, found.X, K, error, residuals=found.R)
+            except SolverError:  # a pair Newton could not finish: let Arnoldi solve this K
+                lam = None
+            if lam is not None and one_root_twice(lam, X) is not None:  # two branches ended on one root
+                lam = None
+        if counts is not None:
+            counts["factorizations"] += solves.factorizations
+            counts["expansions"] += found.expansions if lam is not None else 0
+        return None if lam is None else (lam, X.astype(self.vector_dtype), error, X)
