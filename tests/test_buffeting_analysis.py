@@ -336,6 +336,24 @@ def test_plots_of_a_two_dof_section_label_what_it_moves():
     p_axis, h_axis, alpha_axis = spectra.axes[:3]
     assert not p_axis.get_lines() and "no p response" in p_axis.texts[0].get_text()
     assert len(h_axis.get_lines()) == 4 and len(alpha_axis.get_lines()) == 4  # a spectrum and its dots per U
-    assert [t.get_text() for t in h_axis.get_legend().get_texts()] == ["15 m/s", "30 m/s"]
-    assert rms.axes
+    # the speeds' legend beside the panels, not over the spectra
+    assert not any(axis.get_legend() for axis in spectra.axes)
+    assert [t.get_text() for t in spectra.legends[0].get_texts()] == ["15 m/s", "30 m/s"]
+    # a section has one station: the RMS against U, and no empty along-the-deck row
+    assert len(rms.axes) == 3 and all(axis.get_lines() for axis in rms.axes)
     plt.close("all")
+
+
+def test_rms_plot_of_a_deck_draws_it_along_the_span_with_the_legend_outside(bridge_inputs):
+    import matplotlib.pyplot as plt
+
+    modes, _, wind, coefficients = bridge_inputs
+    result = flutterlab.buffeting(modes, [20.0, 40.0], wind=wind, coefficients=coefficients,
+                                  admittance="davenport", rho=RHO, damping=0.003)
+    fig = result.plot()
+    against_U, along = fig.axes[:3], fig.axes[3:]
+    assert len(along) == 3 and all(len(axis.get_lines()) == 2 for axis in along)
+    assert all(len(axis.get_lines()[0].get_xdata()) == len(result.nodes) for axis in along)
+    assert not any(axis.get_legend() for axis in fig.axes)
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["20 m/s", "40 m/s"]
+    plt.close(fig)

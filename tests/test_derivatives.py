@@ -480,6 +480,9 @@ def test_plot_has_three_panels_with_markers_and_lines():
     assert len(fig.axes) == 3
     lines = fig.axes[0].get_lines()
     assert any(line.get_marker() == "o" for line in lines) and any(line.get_linestyle() == "-" for line in lines)
+    fig.canvas.draw()
+    for ax in fig.axes:  # each legend under its panel, not over the measured points
+        assert ax.get_legend().get_window_extent().y1 <= ax.get_window_extent().y0
     plt.close(fig)
     fig = FlutterDerivatives.theodorsen().plot()
     assert [len(ax.get_legend_handles_labels()[0]) for ax in fig.axes] == [4, 0, 4]

@@ -112,20 +112,27 @@ class BuffetingResult:
         return frame
 
     def plot(self, node=None):
-        """RMS against U at ``node`` (default midspan) and along the deck at every U; returns the Figure."""
+        """RMS against U at ``node`` (default midspan) and, on a deck of more than one station, along
+        the deck at every U (the speeds' legend outside the panels); returns the Figure.  A section
+        model has one station, so only the first row."""
         import matplotlib.pyplot as plt
 
         station = self._station(node)
-        fig, axes = plt.subplots(2, 3, figsize=(12, 6), constrained_layout=True)
+        along = self.nodes.size > 1
+        fig, axes = plt.subplots(2 if along else 1, 3, figsize=(12, 6 if along else 3.4), constrained_layout=True,
+                                 squeeze=False)
         units = {"p": "m", "h": "m", "alpha": "rad"}
+        at = self.rms[self.rms["node"] == self.nodes[station]]
         for i, dof in enumerate(DOFS):
-            at = self.rms[self.rms["node"] == self.nodes[station]]
             axes[0, i].plot(at["U"], at[dof], "o-")
             axes[0, i].set(xlabel="U (m/s)", ylabel=f"RMS {dof} ({units[dof]})", title=f"node {self.nodes[station]}")
-            for U, rows in self.rms.groupby("U"):
-                axes[1, i].plot(rows["x"], rows[dof], label=f"{U:g} m/s")
-            axes[1, i].set(xlabel="x (m)", ylabel=f"RMS {dof} ({units[dof]})")
-        axes[1, 0].legend(fontsize="small")
+            if along:
+                for U, rows in self.rms.groupby("U"):
+                    axes[1, i].plot(rows["x"], rows[dof], label=f"{U:g} m/s")
+                axes[1, i].set(xlabel="x (m)", ylabel=f"RMS {dof} ({units[dof]})", title="along the deck")
+        if along:
+            fig.legend(*axes[1, 0].get_legend_handles_labels(), loc="outside right lower", fontsize="small",
+                       title="U")
         return fig
 
     def in_wind_peaks(self) -> pd.DataFrame:
@@ -163,7 +170,8 @@ class BuffetingResult:
                      xlim=(1e-3 * spectra["f_Hz"].max(), spectra["f_Hz"].max()))
         with_lines = [axis for axis in axes if axis.get_lines()]  # a 2-DOF section has no p lines to label
         if with_lines:
-            with_lines[0].legend(fontsize="small")
+            fig.legend(*with_lines[0].get_legend_handles_labels(), loc="outside right upper", fontsize="small",
+                       title="U")
         if peaks:
             fig.suptitle("response spectra; dots: the p-k in-wind frequencies", fontsize="medium")
         return fig

@@ -38,7 +38,9 @@ def plot_derivatives(fd, Ured=None, title=None):
         ax.set_xlabel(r"$U_{red} = U/(fB) = 2\pi/K$")
         ax.set_title(label)
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8, ncol=2)
+            # under the panel, not over the curves: measured derivatives fill the whole panel
+            ax.legend(fontsize=8, ncol=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False,
+                      handlelength=1.5, columnspacing=1.0)
         else:
             ax.text(0.5, 0.5, "all zero", transform=ax.transAxes, ha="center", va="center", color="0.4")
             ax.set_yticks([])
