@@ -373,3 +373,34 @@ def test_each_subdivided_interval_of_a_resolve_block_starts_from_its_own_end(pro
     # no anchor where the block's own K before is nearer, none below the lowest solved K
     assert problem.anchors(np.array([BLOCK[0] / 2]), grid) is None
     assert problem.anchors(np.geomspace(BLOCK[0], BLOCK[1], 4)[1:-1], grid).K.tolist() == [BLOCK[0]]
+
+
+@pytest.mark.parametrize("relative", [1e-11, 1e-10])
+def test_newton_stops_where_round_off_makes_its_steps_wander(problem, relative):
+    """Each LU of ``T(lambda) + E`` with ``||E|| = relative ||T||`` fresh (a backward-stable LU of a model
+    whose stiff DOFs make its roots sensitive, as a fine mesh does): the steps wander at ~1e-7 of the
+    root, above STAGNATION; Newton stops there (:func:`.eigen.wandering`) instead of taking all its
+    factorizations and giving up (which sent each crossing of such a model to a second Newton)."""
+    import scipy.sparse.linalg as spla
+
+    k = 0.8
+    lam_p, shapes = block_inputs(problem, np.array([k]))
+    exact = problem.arnoldi.solve(k, lam_p[0], shapes[0])
+    mass_values = problem.pencil.mass_values(k)
+    mats, _ = problem.pencil.coefficients(k, mass_values)
+    rng = np.random.default_rng(0)
+    for b in (0, 3):
+        newton = PencilNewton(problem.pencil, mass_values)
+
+        def perturbed(lam, newton=newton):
+            T = (lam * lam * mats[0] + lam * mats[1] + mats[2]).tocsc()
+            E = T.copy()
+            E.data = rng.normal(size=E.nnz) + 1j * rng.normal(size=E.nnz)
+            newton.lu = spla.splu((T + relative * np.linalg.norm(T.data) / np.linalg.norm(E.data) * E).tocsc())
+            newton.factorizations += 1
+            return newton.lu
+
+        newton.factorize = perturbed
+        lam, _, _ = newton.solve(exact[0][b] * (1 + 1e-4j), exact[1][:, b], iterations=30)
+        assert newton.factorizations <= 10
+        assert abs(lam - exact[0][b]) <= 1e-6 * abs(exact[0][b])

@@ -118,3 +118,47 @@ def test_newton_gives_the_same_bits_from_a_strided_start_as_from_a_contiguous_on
     from_copy = newton_eigenpair(mass, damping, stiffness, guess, np.array(start, order="C"))
     assert from_view[0] == from_copy[0]
     np.testing.assert_array_equal(from_view[1], from_copy[1])
+
+
+def _round_off_of_a_stiff_model(monkeypatch, relative=1e-12, seed=0):
+    """A 2-DOF pencil with a DOF 1e5 times stiffer than the low root's, and ``eigen._solver`` replaced by
+    one that solves with ``T + E``, ``||E|| = relative ||T||`` fresh at every factorization: a backward-
+    stable LU of a model whose stiff DOFs make the low root sensitive (``eps kappa``), as a fine mesh
+    does.  Returns the pencil, its exact low root and the list the factorizations are counted in."""
+    mass, damping, stiffness = np.eye(2), 0.02 * np.eye(2), np.diag([1.0, 1e5])
+    stiffness[0, 1] = stiffness[1, 0] = 10.0
+    lam, delta = solve_companion(mass[None], damping, stiffness)
+    low = int(np.argmin(np.abs(lam[0])))
+    rng = np.random.default_rng(seed)
+    exact_solver, factorizations = eigen_module._solver, []
+
+    def perturbed(T):
+        factorizations.append(1)
+        E = rng.normal(size=T.shape) + 1j * rng.normal(size=T.shape)
+        return exact_solver(T + relative * np.linalg.norm(T) / np.linalg.norm(E) * E)
+
+    monkeypatch.setattr(eigen_module, "_solver", perturbed)
+    return (mass, damping, stiffness), (lam[0, low], delta[0, :, low]), factorizations
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_newton_stops_where_round_off_makes_its_steps_wander(monkeypatch, seed):
+    # the root is then determined to |E| ||K|| / |x^H T' x| ~ 5e-8 relative, above STAGNATION: the steps
+    # wander at that level, and each further factorization is wasted (all 30 were taken)
+    pencil, (lam, x), factorizations = _round_off_of_a_stiff_model(monkeypatch, seed=seed)
+    refined_lam, refined_vec = newton_eigenpair(*pencil, lam * (1 + 1e-3), x + 1e-3)
+    assert len(factorizations) <= 10
+    assert abs(refined_lam - lam) <= 1e-6 * abs(lam)
+    assert abs(np.vdot(refined_vec, x / np.linalg.norm(x))) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_wandering_steps_are_told_from_converging_ones():
+    from flutterlab.flutter.eigen import WANDERING, wandering
+
+    assert not wandering([1e-3, 1e-6, 1e-12], 1.0)                      # quadratic
+    assert not wandering([0.75 ** k * 1e-7 for k in range(20)], 1.0)    # linear: halves in three steps
+    assert not wandering([0.5 ** k * 1e-7 for k in range(20)], 1.0)     # a double root's rate
+    assert wandering([2e-8, 1e-8, 1.5e-8, 7e-8, 4e-8], 1.0)             # the fine-meshed bridge's steps
+    assert not wandering([2e-8, 0.9e-8, 1.5e-8, 7e-8], 1.0)             # halved within the last three
+    assert not wandering([0.5 * WANDERING, 2 * WANDERING, WANDERING, 3 * WANDERING, WANDERING], 1.0)  # too large
+    assert wandering([2e-2, 1e-2, 1.5e-2, 7e-2, 4e-2], 1e5)             # relative to the root's size

@@ -61,7 +61,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from .eigen import NEWTON_ITERATIONS as POLISH_ITERATIONS
-from .eigen import NEWTON_TOLERANCE, STAGNATION, newton_start
+from .eigen import NEWTON_TOLERANCE, STAGNATION, newton_start, wandering
 from .matching import select_continuing
 from .roots import checked_roots
 from .sparse import RESIDUAL_TOLERANCE, ReorderedLU, backward_error, error_estimate
@@ -266,7 +266,7 @@ class PencilNewton:
             return None
         v, x = start
         lam = complex(lam)
-        previous, factorizations, steps = None, 0, 0
+        previous, factorizations, steps, sizes = None, 0, 0, []
         lu, kept, measured, stalls = None, False, False, 0
         while True:
             steps += 1
@@ -303,6 +303,7 @@ class PencilNewton:
                 x = u / denominator
             scale = max(abs(lam), 1.0)
             bound = tolerance * scale
+            sizes.append(step)
             if kept:
                 # a step on the kept LU is small also where that iteration barely moves (its rate
                 # near 1, sigma as near another root): it ends the iteration only below the
@@ -317,6 +318,9 @@ class PencilNewton:
                 if stalls == 2:
                     lam, x = before
                     done = True
+                # ... or, on a model whose roots round-off determines more coarsely than STAGNATION,
+                # where the steps wander (:func:`.eigen.wandering`, factorizations' and kept LU's alike)
+                done = done or wandering(sizes, scale)
             else:
                 # (after steps on the kept LU, ``previous`` is the last of them: c = step / previous^2
                 # then over-estimates c, as that step shrank the error by a rate c |sigma - lambda|
@@ -324,7 +328,7 @@ class PencilNewton:
                 quadratic = previous is not None and step < 0.1 * previous and step ** 3 <= bound * previous ** 2
                 # round-off of the factorization, as in newton_eigenpair: steps that no longer halve
                 stagnant = steps >= 3 and step < STAGNATION * scale and step > 0.5 * previous
-                done = step <= bound or quadratic or stagnant
+                done = step <= bound or quadratic or stagnant or wandering(sizes, scale)
             if done:
                 if not np.all(np.isfinite(x)):
                     return None

@@ -264,6 +264,25 @@ NEWTON_TOLERANCE = 1e-13
 NEWTON_ITERATIONS = 30
 #: A step below this (relative) that no longer halves is round-off: Newton has converged.
 STAGNATION = 1e-8
+#: Where round-off determines a root more coarsely than STAGNATION, Newton's steps wander at that level
+#: instead: a fine mesh's stiff axial and rotational DOFs make ``eps kappa`` of the low roots reach
+#: 1e-7 (measured on the 4-pylon bridge meshed 32 times finer than the paper's: steps of 1e-9 to 5e-7
+#: relative at random, backward error 1e-21, for all 30 iterations).  Newton has then converged once
+#: WANDERING_STEPS steps in a row, each below WANDERING (relative), made no progress: none is below half
+#: the least step before them.  A convergent iteration halves its least step in three steps unless it
+#: converges linearly at a rate above 0.8 (a root of multiplicity two converges at 0.5).
+WANDERING = 1e-6
+WANDERING_STEPS = 3
+
+
+def wandering(steps, scale) -> bool:
+    """Newton's steps (their sizes, in order) wander at round-off: the last WANDERING_STEPS are each
+    below ``WANDERING * scale`` and none is below half the least step before them."""
+    if len(steps) <= WANDERING_STEPS:
+        return False
+    tail = steps[-WANDERING_STEPS:]
+    least = min(steps[:-WANDERING_STEPS])
+    return max(tail) < WANDERING * scale and min(tail) >= 0.5 * least
 
 
 def newton_start(vector):
@@ -302,7 +321,7 @@ def newton_eigenpair(mass, damping, stiffness, lam, vector):
         return None
     v, x = start
     lam = complex(lam)
-    previous = np.inf
+    previous, steps = np.inf, []
     for iteration in range(NEWTON_ITERATIONS):
         solve = _solver(lam * lam * mass + lam * damping + stiffness)
         if solve is None:
@@ -319,6 +338,9 @@ def newton_eigenpair(mass, damping, stiffness, lam, vector):
             break
         # stagnation at the attainable accuracy (round-off of the factorization): stop there
         if iteration >= 2 and abs(step) < STAGNATION * scale and abs(step) > 0.5 * previous:
+            break
+        steps.append(abs(step))
+        if wandering(steps, scale):
             break
         previous = abs(step)
     if not np.all(np.isfinite(x)) or pair_error(mass, damping, stiffness, lam, x)[0] > RESIDUAL_TOLERANCE:
