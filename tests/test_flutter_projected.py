@@ -144,7 +144,7 @@ def test_the_basis_grows_only_by_independent_directions(hermitian):
     model = cantilever(8)  # 48 DOFs: the 40 natural modes and 8 more span everything
     problem = direct_problem(model, damping=0.005, solver="sparse")[0]
     mats, norms = problem.pencil.coefficients(0.7)
-    basis = problem.projected.basis
+    basis = problem.projected.basis[:, :40]  # the first 40 natural modes, orthonormal
     projection = projected.Projection(mats, norms, basis, [m @ basis for m in mats],
                                       (False, hermitian, hermitian))
     rng = np.random.default_rng(1)

@@ -60,6 +60,15 @@ PROJECTED_DOF = 1_000
 SINGLE_PRECISION_DOF = 3_000
 #: Natural modes computed beyond the followed ones, to count the roots near the followed band.
 EXTRA_MODES = 10
+#: ... and, on a projected model (:mod:`.projected`), the modes beyond the followed ones in its
+#: starting basis.  Where the natural frequencies crowd (a bridge of many similar spans), the next
+#: modes are near the followed roots, and a basis without them leaves their share of a root to the
+#: expansions: more Newton LUs.  Measured on the multi-pylon bridges (the whole sweep, CPU per K, 10
+#: against 30): 7,834 DOFs 0.366 against 0.344 s (LUs 8.5 against 5.9 per K), 15,862 DOFs 1.055
+#: against 1.045 s (16.8 against 15.4), 39,946 DOFs 4.10 against 3.34 s (26.9 against 22.4, and
+#: the K that fell back to Arnoldi converged); 60 took fewer LUs again at 39,946 DOFs but no less
+#: time (the 2p x 2p Ritz eig grows).  The onsets moved by 5e-10 relative.
+PROJECTED_EXTRA_MODES = 30
 #: The sweep is solved in blocks of this many consecutive K (the dense solver's no larger than
 #: memory allows): the tasks of a cluster, and the same serially, so that a root is bitwise the
 #: same wherever it is solved -- what a block computes depends on the block (batched BLAS products
@@ -318,18 +327,23 @@ def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
     if n_branches is None and chosen == "sparse":
         raise AnalysisInputError("direct: n_branches=None (every branch) needs solver='dense'")
     n_naming = min(max(NAMING_MODES, n_modes_for_damping if isinstance(n_modes_for_damping, int) else 2), massive)
-    wanted = massive if n_branches is None else min(massive, max(n_naming, n_branches) + EXTRA_MODES)
+    projecting = chosen == "sparse" and asm.n >= PROJECTED_DOF
+    # the modes the roots are counted against and the followed ones chosen from (EXTRA_MODES), and
+    # those of the projected path's basis (PROJECTED_EXTRA_MODES), from one eigen-solve
+    counted = massive if n_branches is None else min(massive, max(n_naming, n_branches) + EXTRA_MODES)
+    wanted = counted if n_branches is None or not projecting else \
+        min(massive, max(n_naming, n_branches) + max(EXTRA_MODES, PROJECTED_EXTRA_MODES))
     omega, shapes = natural_modes(asm, wanted)
     modes = Modes.from_assembly(asm, omega[:n_naming], shapes[:, :n_naming], B_ref=B_ref)
     plausibility.check_modes(modes, rho, "direct")
     rayleigh = _rayleigh(checked.damping, n_modes_for_damping, modes)
     with np.errstate(divide="ignore"):
         xi = rayleigh[0] / (2 * omega) + rayleigh[1] * omega / 2
-    followed = np.flatnonzero(xi < OVERDAMPED_RATIO)[:n_branches]
+    followed = np.flatnonzero(xi[:counted] < OVERDAMPED_RATIO)[:n_branches]
     if followed.size == 0:
         followed = np.array([0])
-    problem = DirectProblem(asm, checked.terms, rho, rayleigh, B_ref, shapes[:, followed], (omega, followed), chosen,
-                            natural_shapes=shapes)
+    problem = DirectProblem(asm, checked.terms, rho, rayleigh, B_ref, shapes[:, followed], (omega[:counted], followed),
+                            chosen, natural_shapes=shapes)
     return problem, modes
 
 

@@ -5,7 +5,7 @@ At a reduced frequency K only the ``n_b`` followed roots of Eq. (14) are wanted,
 natural modes already span them to a good approximation: the reduced problem on the followed
 modes predicts them (:class:`.predictor.ModalPredictor`).  So the roots are sought in a basis
 ``V`` (n x p, orthonormal) that starts as the computed natural modes -- the followed ones and
-the EXTRA_MODES beyond -- with the roots converged at the last K solved in the same block of K
+the PROJECTED_EXTRA_MODES beyond -- with the roots converged at the last K solved in the same block of K
 (a warm start that saves about a third of the factorizations; a root then depends on the earlier K
 of its block only within its accuracy, and on nothing else: the blocks are the same serially and
 on a cluster, so the roots are too), and grows:
