@@ -164,8 +164,11 @@ class Pool:
         self._future = None
         if client is not None:
             with warnings.catch_warnings():
-                # "large object in the task graph": here on purpose, it is what makes it recomputable
+                # "large object in the task graph" (older distributed), "Sending large graph of size
+                # 17 MiB" (distributed 2026, the 7,834-DOF problem): here on purpose, it is what makes
+                # the problem recomputable when the worker holding it is lost
                 warnings.filterwarnings("ignore", message=".*[Ll]arge object.*")
+                warnings.filterwarnings("ignore", message="Sending large graph", category=UserWarning)
                 self._future = client.submit(_held, shared, key=f"{type(shared).__name__}-{uuid.uuid4().hex}",
                                              pure=False)
 

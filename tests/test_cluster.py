@@ -310,6 +310,18 @@ def test_a_few_tasks_are_spread_over_the_workers_though_the_problem_is_on_one(in
     pool.release()
 
 
+def test_a_large_problem_is_held_on_the_cluster_without_a_warning(inproc):
+    """The problem is a task's result on purpose (recomputable when its worker is lost): Dask's warning
+    about a large graph (the 7,834-DOF problem is 17 MB) is not the user's concern."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pool = cluster.Pool(inproc, np.zeros(3_000_000))  # 24 MB
+        assert pool.map(lambda shared, i: shared.size + i, [1]) == [3_000_001]
+    pool.release()
+
+
 def test_the_local_cluster_s_workers_keep_glibc_s_mmap_threshold_off_small_arrays():
     """Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also pins glibc's mmap threshold
     at 128 KiB: the direct solver's dense blocks were then mapped and unmapped at every use, and 2 workers were
