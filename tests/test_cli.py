@@ -267,6 +267,21 @@ def test_a_models_report_explains_no_p_k_table_it_does_not_show(tmp_path, capsys
     assert "outside the table" not in section and "Scanlan" not in section and "<pre" not in section
 
 
+def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for(tmp_path, capsys):
+    page = tmp_path / "report.html"
+    status, _, err = run(["report", "--quiet", "--model", AIRFOIL, "--damping", "0.005", "--cluster", "local",
+                          "--workers", "2", "-o", page], capsys)
+    assert status == 0, err
+    html = page.read_text(encoding="utf-8")
+    assert "K sweep solved on a LocalCluster of 2 worker processes" in html
+    assert f"{direct(read_model(AIRFOIL), damping=0.005).critical.U:.2f} m/s" in html
+    # a cluster for modes is refused before a kernel starts
+    status, _, err = run(["report", "--quiet", "--modes", MODES, "--derivatives", BB3, "--cluster", "local",
+                          "-o", tmp_path / "r.html"], capsys)
+    assert status == 1 and "--cluster applies to the direct analysis of a model" in err
+    assert not (tmp_path / "r.html").exists()
+
+
 def test_report_on_bad_input_fails_before_a_kernel_starts(tmp_path, capsys):
     status, _, err = run(["report", "--quiet", "--modes", tmp_path / "nothing.json", "--derivatives", BB3,
                           "-o", tmp_path / "r.html"], capsys)
@@ -606,3 +621,35 @@ def test_check_and_flutter_number_the_modes_alike(tmp_path, capsys):
     assert set(onsets.loc[onsets["mode"] == "T-S-1", "mode_number"]) == {number}
     participation = pd.read_csv(tmp_path / "participation.csv")
     assert int(participation.loc[participation["label"] == "T-S-1", "mode"].iloc[0]) == number
+
+
+def test_a_models_sweep_on_a_cluster_prints_the_serial_results(capsys, inprocess_client):
+    """--cluster local (worker processes) and --cluster ADDRESS (here an in-process scheduler's) give
+    the serial run's output, with one line more saying where the sweep was solved."""
+    serial = run(["flutter", "--model", AIRFOIL, "--damping", "0.005", "--quiet"], capsys)
+    local = run(["flutter", "--model", AIRFOIL, "--damping", "0.005", "--quiet", "--cluster", "local",
+                 "--workers", "2"], capsys)
+    address = inprocess_client.scheduler.address
+    remote = run(["flutter", "--model", AIRFOIL, "--damping", "0.005", "--quiet", "--cluster", address], capsys)
+    assert serial[0] == local[0] == remote[0] == 0, (local[2], remote[2])
+    where = {"K sweep solved on a LocalCluster of 2 worker processes": local[1],
+             f"K sweep solved on the Dask scheduler at {address}": remote[1]}
+    for line, out in where.items():
+        assert line in out.splitlines()
+        assert [kept for kept in out.splitlines() if kept != line] == serial[1].splitlines()
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--cluster", "cluster.example"], "--cluster is 'local' or a Dask scheduler's address"),
+    (["--workers", "2"], "give --cluster local too"),
+    (["--cluster", "tcp://127.0.0.1:8786", "--workers", "2"], "--workers applies to --cluster local"),
+    (["--cluster", "local", "--workers", "0"], "--workers must be at least 1"),
+])
+def test_cluster_options_that_cannot_work_are_refused_before_the_analysis(capsys, options, message):
+    status, out, err = run(["flutter", "--model", AIRFOIL, "--quiet", *options], capsys)
+    assert status != 0 and message in err and not out
+
+
+def test_a_cluster_for_modes_is_refused(capsys):
+    status, _, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--cluster", "local"], capsys)
+    assert status != 0 and "--cluster applies to the direct analysis of a model" in err

@@ -66,6 +66,14 @@ def _structure_arguments(parser):
                              "(default 41) from KMIN to KMAX (default: the derivative table's range)")
 
 
+def _cluster_arguments(parser):
+    parser.add_argument("--cluster", metavar="WHERE",
+                        help="solve a model's K sweep on Dask: 'local' (worker processes on this machine) or a "
+                             "scheduler's address (tcp://host:8786); the results are the serial ones")
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help="worker processes of --cluster local (default: one per core)")
+
+
 def _derivative_arguments(parser, extrapolate="raise"):
     parser.add_argument("--missing", choices=("error", "zero"), default="error",
                         help="derivative columns absent from the table: refuse the table (error, the default) "
@@ -146,6 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
                          help="write branches.csv, onsets.csv, participation.csv and v-g.png here")
     flutter.add_argument("--quiet", action="store_true",
                          help="no progress bar (a model's K sweep shows one on a terminal after a few seconds)")
+    _cluster_arguments(flutter)
     flutter.set_defaults(run=run_flutter)
 
     buffeting = command("buffeting", "buffeting response below flutter: print the RMS at deck nodes",
@@ -158,6 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
                      "flutterlab report --modes data/modes/full_bridge_modes.json "
                      "--derivatives data/derivatives/bb3_derivatives.csv -o report.html")
     _structure_arguments(report)
+    _cluster_arguments(report)
     report.add_argument("-o", "--output", required=True, metavar="REPORT.html", help="the HTML page to write")
     report.add_argument("--title", default="", help="title of the report (default: from the inputs)")
     report.add_argument("--notebook", metavar="FILE.ipynb", help="also keep the executed notebook here")
@@ -204,7 +214,7 @@ def run_flutter(args) -> int:
     workflow = app.workflow
     inputs = _inputs(args)
     result = workflow.analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K,
-                              progress=not args.quiet)
+                              progress=not args.quiet, cluster=args.cluster, workers=args.workers)
     print("\n".join(workflow.describe_inputs(inputs, result)))
     print("\n".join(workflow.describe_result(result, inputs=inputs)))
     if args.out:
@@ -263,7 +273,8 @@ def run_report(args) -> int:
         show_code=args.show_code, progress=not args.quiet, wind_file=args.wind,
         coefficients_file=args.coefficients, incidence=args.incidence, speeds=args.speeds, U_ref=args.U_ref,
         factor=args.factor, thresholds=args.thresholds, admittance=args.admittance,
-        continuation=args.continuation, nodes=args.nodes, subdivisions=args.subdivisions)
+        continuation=args.continuation, nodes=args.nodes, subdivisions=args.subdivisions, cluster=args.cluster,
+        workers=args.workers)
     print(f"wrote {path}")
     return 0
 

@@ -19,7 +19,7 @@ from ..defaults import SUBDIVISIONS
 from ..errors import FlutterlabError
 from .kernels import ThisPythonKernelManager
 from .notebook import execute
-from .workflow import parse_K, parse_speeds, read_inputs, read_wind_inputs
+from .workflow import parse_cluster, parse_K, parse_speeds, read_inputs, read_wind_inputs
 
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "flutter_report.md"
 
@@ -71,14 +71,15 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
                  show_code=False, progress=True, missing="error", extrapolate="raise", K=None,
                  strict=False, wind_file=None, coefficients_file=None, incidence=0.0, speeds=None, U_ref=None,
                  factor=1.0, thresholds="0,0.005", admittance=None, continuation="quasi-steady",
-                 nodes=None, subdivisions=SUBDIVISIONS) -> Path:
+                 nodes=None, subdivisions=SUBDIVISIONS, cluster=None, workers=None) -> Path:
     """Execute the template on these inputs and write the HTML page ``output``; returns its path.
 
     Paths are relative to the current directory.  The inputs are read once here first, so
     that bad input fails with its own message before a kernel starts.  ``notebook``: also
     keep the executed notebook; ``results_dir``: keep the CSV tables there.  ``wind_file`` (and the
     other buffeting arguments, as for ``flutterlab buffeting``; ``speeds`` a list or "15,30") adds the
-    buffeting section and, with ``U_ref``, the design summary.
+    buffeting section and, with ``U_ref``, the design summary.  ``cluster``, ``workers``: where a model's
+    K sweep is solved (:func:`.workflow.parse_cluster`).
     """
     import nbformat
 
@@ -87,6 +88,7 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
     inputs = read_inputs(modes_file=modes_file, section_file=section_file, model_file=model_file,
                          derivatives_file=derivatives_file, missing=missing, extrapolate=extrapolate)
     parse_K(K)  # a bad grid fails here, before a kernel starts
+    parse_cluster(cluster, workers, inputs.kind)  # and so does a cluster that cannot work
     if isinstance(speeds, (list, tuple)):
         speeds = ",".join(str(U) for U in speeds)
     if wind_file:  # so do bad wind inputs
@@ -103,7 +105,7 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
                   "incidence": float(incidence), "buffeting_speeds": speeds or "", "U_ref": U_ref, "factor": float(factor),
                   "thresholds": thresholds or "", "admittance": admittance or "", "continuation": continuation,
                   "nodes": ",".join(map(str, nodes)) if isinstance(nodes, (list, tuple)) else (nodes or ""),
-                  "subdivisions": int(subdivisions)}
+                  "subdivisions": int(subdivisions), "cluster": cluster or "", "workers": workers}
     with tempfile.TemporaryDirectory(prefix="flutterlab-report-") as scratch:
         scratch = Path(scratch)
         parameters["results_dir"] = str(Path(results_dir).resolve()) if results_dir else ""

@@ -159,14 +159,41 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
     return Inputs(kind, path, derivatives, dpath, modes=read(path, derivatives))
 
 
-def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 30, K=None, progress=True):
+def parse_cluster(cluster, workers, kind="model"):
+    """``(client, n_workers, description)`` for :func:`direct` from the command line's ``--cluster``
+    (None, ``"local"`` or a scheduler address) and ``--workers``; ``kind`` the inputs' (a cluster solves
+    a model's sweep only)."""
+    if cluster is not None and kind != "model":
+        raise AnalysisInputError("--cluster applies to the direct analysis of a model (--model); modes and "
+                                 "section files are solved here, in a fraction of a second")
+    if cluster is None:
+        if workers is not None:
+            raise AnalysisInputError("--workers sets the worker processes of --cluster local: give --cluster local too")
+        return None, None, None
+    if cluster == "local":
+        if workers is not None and workers < 1:
+            raise AnalysisInputError(f"--workers must be at least 1, got {workers}")
+        return "local", workers, f"a LocalCluster of {workers} worker processes" if workers else \
+            "a LocalCluster of worker processes, one per core"
+    if "://" not in cluster:
+        raise AnalysisInputError(f"--cluster is 'local' or a Dask scheduler's address such as tcp://host:8786, "
+                                 f"got {cluster!r}")
+    if workers is not None:
+        raise AnalysisInputError("--workers applies to --cluster local; a scheduler's cluster has the workers it has")
+    return cluster, None, f"the Dask scheduler at {cluster}"
+
+
+def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 30, K=None, progress=True,
+            cluster=None, workers=None):
     """The flutter analysis of ``inputs``: :func:`multimode` over ``use`` or, for a model, :func:`direct`;
     ``K`` a grid of reduced frequencies (or its text, :func:`parse_K`), None for the solver's own;
-    ``progress``: the direct sweep's bar on a terminal for a run of a few seconds (False: none)."""
+    ``progress``: the direct sweep's bar on a terminal for a run of a few seconds (False: none);
+    ``cluster``, ``workers``: where a model's sweep is solved (:func:`parse_cluster`; None: here)."""
     # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
     # lazy attribute `direct` is that module, not the function
 
     use, damping, K = parse_use(use), parse_damping(damping), parse_K(K)
+    client, n_workers, where = parse_cluster(cluster, workers, inputs.kind)
     if inputs.kind != "model":
         return multimode(inputs.modes, use=use, rho=rho, damping=damping, K=K)
     if use is not None:
@@ -177,7 +204,9 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
         context[name] = MODEL_DEFAULTS[name] if value is None else value
         context[f"{name}_source"] = "default" if value is None else "caller"
     result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches, K=K,
-                    progress=progress)
+                    progress=progress, client=client, n_workers=n_workers)
+    if where is not None:
+        context["cluster"] = where
     result.inputs = context
     return result
 
@@ -224,6 +253,8 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
                 lines.append(f"{label} = {_value(result.inputs[name])}{unit} ({result.inputs[name + '_source']})")
     if result is not None and len(result.modal_damping):
         lines.append(_damping_line(result))
+    if result is not None and result.inputs and "cluster" in result.inputs:
+        lines.append(f"K sweep solved on {result.inputs['cluster']}")
     return lines
 
 
