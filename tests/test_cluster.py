@@ -351,3 +351,23 @@ def test_the_shared_problem_survives_the_loss_of_the_only_worker_holding_it(real
     out = pool.map(operator.add, [3.0, 4.0], spread=True)
     np.testing.assert_array_equal(out[0], shared + 3.0)
     np.testing.assert_array_equal(out[1], shared + 4.0)
+
+
+@pytest.mark.parametrize("analysis", ["direct", "in_wind_direct"])
+def test_a_scheduler_that_does_not_answer_is_found_before_the_assembly(model, monkeypatch, analysis):
+    """The client is connected first: a wrong address fails in a second, not after the model's assembly
+    and natural modes (minutes on a large model)."""
+    import dask
+    import distributed  # noqa: F401 (its config defaults are registered on import: not inside config.set)
+
+    pk_direct = sys.modules["flutterlab.flutter.pk_direct"]
+    assembled = []
+    monkeypatch.setattr(direct_module, "_problem", lambda *a, **k: assembled.append(1))
+    monkeypatch.setattr(pk_direct, "assemble", lambda *a, **k: assembled.append(1))
+    port = _free_ports(1)[0]
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}), pytest.raises(OSError, match=str(port)):
+        if analysis == "direct":
+            direct(model, client=f"tcp://127.0.0.1:{port}")
+        else:
+            in_wind_direct(model, [10.0, 20.0], client=f"tcp://127.0.0.1:{port}")
+    assert not assembled

@@ -390,9 +390,10 @@ def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consiste
     """
     checked = inputs.direct_inputs(model, rho, aero, damping, solver, n_branches)
     grid, refine_grid = inputs.frequency_grid(K, checked.terms, checked.asm.B_ref)
-    problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
-    problem.progress = bool(progress)
+    # connected first: a scheduler that does not answer is found before the assembly and the modes
     with dask_client(client, n_workers, where="direct") as active:
+        problem, modes = _problem(checked, n_modes_for_damping, n_branches, solver)
+        problem.progress = bool(progress)
         pool = None if active is None else Pool(active, problem)
         out = run(problem, grid, refine_grid, direct_branch_names(modes, problem.asm), pool)
         if pool is not None:

@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from ..cluster import dask_client
 from ..fem.assembly import assemble
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
@@ -150,13 +151,15 @@ def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consi
     speeds = as_speeds(U)
     if not (isinstance(n_branches, (int, np.integer)) and n_branches >= 1):
         raise AnalysisInputError(f"in_wind_direct: n_branches must be a positive integer, got {n_branches!r}")
-    asm = assemble(model)
-    terms = inputs.aero_terms_present(asm.aero_terms(aero), "the model")
-    massive = int(np.count_nonzero(asm.M.diagonal() > 0))
-    count = min(max(n_branches, n_modes_for_damping if isinstance(n_modes_for_damping, int) else 2), massive)
-    modes = modal(model, count)
-    a0, a1 = _rayleigh_pairs(damping, n_modes_for_damping, modes.omega)
-    xi = a0 / (2 * modes.omega) + a1 * modes.omega / 2
-    pk = _DirectPK(asm, terms, rho, (a0, a1))
-    branches = _Branches(modes.omega[:n_branches], xi[:n_branches], modes.shapes[:, :n_branches])
-    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k direct", client, n_workers)
+    # connected first: a scheduler that does not answer is found before the assembly and the modes
+    with dask_client(client, n_workers, where="in_wind_direct") as active:
+        asm = assemble(model)
+        terms = inputs.aero_terms_present(asm.aero_terms(aero), "the model")
+        massive = int(np.count_nonzero(asm.M.diagonal() > 0))
+        count = min(max(n_branches, n_modes_for_damping if isinstance(n_modes_for_damping, int) else 2), massive)
+        modes = modal(model, count)
+        a0, a1 = _rayleigh_pairs(damping, n_modes_for_damping, modes.omega)
+        xi = a0 / (2 * modes.omega) + a1 * modes.omega / 2
+        pk = _DirectPK(asm, terms, rho, (a0, a1))
+        branches = _Branches(modes.omega[:n_branches], xi[:n_branches], modes.shapes[:, :n_branches])
+        return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k direct", active)
