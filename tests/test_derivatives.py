@@ -329,6 +329,42 @@ def test_derivatives_measured_at_disjoint_ranges_are_refused():
         FlutterDerivatives.from_frame(frame, missing="zero")
 
 
+def _with_repeat(tmp_path, ured, factor):
+    """The Storebaelt table with one more row at ``ured``: the row at Ured 10 times ``factor``."""
+    lines = (DATA / "storebaelt_derivatives.csv").read_text().splitlines()
+    header = next(line for line in lines if line.startswith("Ured"))
+    row = next(line for line in lines if line.split(",")[0] == "10")
+    cells = [float(c) * factor for c in row.split(",")[1:]]
+    out = tmp_path / "repeat.csv"
+    out.write_text("\n".join(lines + [",".join([repr(ured)] + [repr(c) for c in cells])]) + "\n")
+    assert header.split(",")[0] == "Ured"
+    return out
+
+
+@pytest.mark.parametrize("ured, factor", [(10.05, 1.03), (10.0000000001, 1.001)])
+def test_a_spline_swinging_beyond_the_measurements_is_refused(tmp_path, ured, factor):
+    """A repeated measurement close in Ured to its row, its values 3 % off (or 0.1 %, 1e-10 away):
+    the cubic spline through both swings far beyond the measured values between Ured 5 and 10 (P1
+    changes sign there, and the section model fluttered at 9 m/s instead of 72 m/s). Refused when
+    a value is first interpolated, naming the table, the derivative, the interval and the close rows."""
+    fd = FlutterDerivatives.from_csv(_with_repeat(tmp_path, ured, factor))
+    with pytest.raises(DerivativeDataError, match=r"repeat\.csv, derivative \w+: between Ured 5 and 10 .*"
+                                                  r"closest points, Ured 10 and 10\.0"):
+        fd.evaluate(0.9)
+
+
+def test_the_swing_of_the_spline_is_measured_against_the_spread_of_the_points(tmp_path):
+    """The same repeat 0.5 away (Ured 10.5) is an ordinary point; and the spline through the shipped
+    tables (BB3's points 10.2 and 10.3 included) stays within the measured values (measured: 0.02 and
+    0.25 of their spreads beyond them, against SWING = 1)."""
+    FlutterDerivatives.from_csv(_with_repeat(tmp_path, 10.5, 1.03)).evaluate(np.linspace(0.2, 1.2, 5))
+    for path in sorted(DATA.glob("*.csv")):
+        fd = FlutterDerivatives.from_csv(path, missing="zero")
+        fd.evaluate(np.array(fd.K_range).mean())
+    # the cardinal functions (point_weights) swing by their nature and are not refused
+    FlutterDerivatives.from_csv(DATA / "bb3_derivatives.csv").point_weights("A2", 0.9)
+
+
 def test_extrapolation_policies():
     fd = FlutterDerivatives.from_csv(STOREBAELT)
     with pytest.raises(ExtrapolationError) as info:

@@ -43,6 +43,15 @@ EXTRAPOLATION_POLICIES = ("raise", "hold", "linear")
 ABSURD_K = 1e6
 #: The common measured range must be wider than this (relative), else it is a single point.
 MIN_OVERLAP = 1e-6
+#: A table's spline may leave its measured values by this many times their spread (max - min) between
+#: two points, no more.  Measured: the IABSE BB3 and Storebaelt tables reach 0.02 and 0.25 (P5); the
+#: Storebaelt table with one more row 0.05 from Ured 10, its values 3 % off, 2.6 (P1 then changes sign
+#: between Ured 5 and 10, and the section model fluttered at 9 m/s instead of 72 m/s).
+SWING = 1.0
+#: ... sampled at this many points inside each interval between measured points.
+SWING_SAMPLES = 32
+#: Points closer than this fraction of the spacing next to them are named as the likely cause.
+CLOSE = 0.25
 
 _INDEX = {name: i for i, name in enumerate(DERIVATIVE_NAMES)}
 
@@ -60,18 +69,21 @@ class _SplineGroup:
     index: np.ndarray
     ured: np.ndarray
     values: np.ndarray
+    #: the table's name, for the error that refuses a swinging interpolant; None: no such check
+    #: (the cardinal functions, which swing between close points by their nature)
+    source: str | None = ""
 
     @classmethod
-    def build(cls, series_list):
+    def build(cls, series_list, source=""):
         ured = series_list[0].ured
         values = np.column_stack([s.values for s in series_list])
         return cls.through(tuple(s.name for s in series_list),
-                           np.array([_INDEX[s.name] for s in series_list]), ured, values)
+                           np.array([_INDEX[s.name] for s in series_list]), ured, values, source)
 
     @classmethod
-    def through(cls, names, index, ured, values):
+    def through(cls, names, index, ured, values, source=""):
         """The interpolant of ``values`` (n_points, n_columns) at the points ``ured``."""
-        return cls(names=names, index=index, ured=ured, values=values)
+        return cls(names=names, index=index, ured=ured, values=values, source=source)
 
     @cached_property
     def _fit(self):
@@ -81,9 +93,40 @@ class _SplineGroup:
         if not np.all(np.isfinite(spline.c)):  # guards the solvers against an overflowing interpolant
             raise DerivativeDataError(f"{', '.join(str(n) for n in self.names)}: the cubic spline through the "
                                       f"measured points overflows; check for absurd values or near-equal abscissae")
+        if self.source is not None:
+            self._refuse_swing(spline)
         slope = spline.derivative()
         lo, hi = self.ured[0], self.ured[-1]
         return spline, (spline(lo), spline(hi)), (slope(lo), slope(hi))
+
+    def _refuse_swing(self, spline):
+        """A DerivativeDataError where the spline leaves the measured values by more than SWING times
+        their spread (max - min) between two points: two points close in Ured with different values
+        (a repeated measurement) make a cubic through both swing far beyond both."""
+        u, v = self.ured, self.values
+        t = np.linspace(0.0, 1.0, SWING_SAMPLES + 2)[1:-1]
+        between = (u[:-1, None] + np.diff(u)[:, None] * t).ravel()
+        interpolated = spline(between)
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        spread = hi - lo
+        beyond = np.maximum(interpolated - hi, lo - interpolated) / np.where(spread > 0, spread, np.inf)
+        sample, column = np.unravel_index(np.argmax(beyond), beyond.shape)
+        if not beyond[sample, column] > SWING:
+            return
+        interval = sample // SWING_SAMPLES
+        h = np.diff(u)
+        neighbours = np.minimum(np.r_[np.inf, h[:-1]], np.r_[h[1:], np.inf])
+        closest = int(np.argmin(h / neighbours))
+        pair = (f"; its closest points, Ured {u[closest]:.12g} and {u[closest + 1]:.12g}, lie {h[closest]:.3g} apart, "
+                f"{h[closest] / neighbours[closest]:.2g} of the spacing next to them: if they repeat one "
+                f"measurement, average them into one row or keep one") if h[closest] < CLOSE * neighbours[closest] else ""
+        raise DerivativeDataError(
+            f"{self.source + ', ' if self.source else ''}derivative {self.names[column]}: between Ured "
+            f"{u[interval]:g} and {u[interval + 1]:g} the cubic spline through its measured points reaches "
+            f"{interpolated[sample, column]:.4g}, {beyond[sample, column]:.3g} times the spread of the measured "
+            f"values ({lo[column]:.4g} to {hi[column]:.4g}) beyond them, so it is no interpolation of the "
+            f"measurements{pair}"
+        )
 
     @property
     def spline(self):
@@ -125,7 +168,7 @@ class _SplineGroup:
     def cardinal(self):
         """The same interpolation through unit data: column j is the weight of point j."""
         n = self.ured.size
-        return type(self).through(tuple(range(n)), np.arange(n), self.ured, np.eye(n))
+        return type(self).through(tuple(range(n)), np.arange(n), self.ured, np.eye(n), source=None)
 
 
 @dataclass(frozen=True)
@@ -210,7 +253,7 @@ class FlutterDerivatives:
         groups = {}
         for s in self._series.values():
             groups.setdefault(s.ured.tobytes(), []).append(s)
-        self._groups = [_SplineGroup.build(g) for g in groups.values()]
+        self._groups = [_SplineGroup.build(g, name) for g in groups.values()]
         if self._groups:
             K_lo, K_hi = self.K_range
             if not K_hi > K_lo * (1 + MIN_OVERLAP):
