@@ -393,6 +393,8 @@ def test_a_table_of_eight_derivatives_with_missing_zero(tmp_path, capsys):
     assert status == 0, err
     expected = multimode(Modes.from_json(MODES, FlutterDerivatives.from_csv(eight, missing="zero"))).critical
     assert printed_U(out) == pytest.approx(expected.U, abs=5e-5)
+    # the output says which derivatives the analysis took as zero (the ten not in the table)
+    assert "taken as zero (--missing zero): H5, H6, P1, P2, P3, P4, P5, P6, A5, A6" in out
     status, out, _ = run(["check", eight, "--missing", "zero"], capsys)
     assert status == 0 and "INVALID" not in out
 

@@ -242,7 +242,9 @@ def describe_inputs(inputs: Inputs, result=None) -> list[str]:
             lines.append(f"derivatives {source}: measured K = {lo:.4g}..{hi:.4g}"
                          + (f" (K of the analysis: {lo * to_analysis:.4g}..{hi * to_analysis:.4g})"
                             if to_analysis != 1 else "")
-                         + ("" if table.extrapolate == "raise" else f"; beyond it: {table.extrapolate} rule"))
+                         + ("" if table.extrapolate == "raise" else f"; beyond it: {table.extrapolate} rule")
+                         + (f"; not in the table, taken as zero (--missing zero): {', '.join(table.absent)}"
+                            if table.absent else ""))
         else:  # analytic (a model's "theodorsen" deck): nothing measured, nothing extrapolated
             lines.append(f"derivatives {source}")
     lines += inputs.notes
