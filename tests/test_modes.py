@@ -437,6 +437,31 @@ def test_from_json_reads_the_iabse_full_bridge(iabse_raw):
     assert 2696.0 < modes.deck_shapes.s[-1] < 2697.0
 
 
+def test_a_modes_file_may_give_one_damping_ratio_per_mode(iabse_raw, tmp_path):
+    """``"damping_ratio"``: one ratio, or one per mode in the file's order (data/modes/README.md); a
+    selection of modes keeps theirs, and the analysis uses them as if they were passed as ``damping``."""
+    from flutterlab import FlutterDerivatives, multimode
+    from flutterlab.errors import ModesDataError
+
+    ratios = [0.003] * 12
+    ratios[3], ratios[5] = 0.02, 0.01
+    path = tmp_path / "per_mode.json"
+    path.write_text(json.dumps(dict(iabse_raw, damping_ratio=ratios)))
+    modes = Modes.from_json(path)
+    assert modes.damping_ratio == ratios
+    assert modes.select([1, 3, 5]).damping_ratio == [ratios[1], ratios[3], ratios[5]]
+    fd = FlutterDerivatives.from_csv(ROOT / "data" / "derivatives" / "bb3_derivatives.csv")
+    given = multimode(Modes.from_json(path, fd)).critical
+    passed = multimode(Modes.from_json(_data_file("full_bridge_modes.json"), fd), damping=ratios).critical
+    assert given.U == passed.U and given.mode == passed.mode
+    for bad, message in ((ratios[:11], "damping_ratio has 11 values, one per mode needs 12"),
+                         (ratios[:5] + ["x"] + ratios[6:], r"damping_ratio\[5\] must be a finite number, got text 'x'"),
+                         (ratios[:5] + [0.5] + ratios[6:], r"damping_ratio\[5\] = 0.5 is not a plausible damping ratio")):
+        path.write_text(json.dumps(dict(iabse_raw, damping_ratio=bad)))
+        with pytest.raises(ModesDataError, match=message):
+            Modes.from_json(path)
+
+
 def test_iabse_generalized_masses_belong_to_the_shapes(iabse_raw):
     """For V and L modes M_j / int(h^2 + p^2) is the deck's mass per metre, 22740 kg/m of section_model.json."""
     modes = Modes.from_json(_data_file("full_bridge_modes.json"))

@@ -46,12 +46,23 @@ def _json_number(data, key, where, limit=_validate.ABSURD) -> float:
     return float(value)
 
 
-def _check_settings(data, where) -> None:
-    """The file's air density and damping ratio, when given, pass the solvers' plausibility checks."""
+def _check_settings(data, where, n_modes) -> None:
+    """The file's air density and damping ratio, when given, pass the solvers' plausibility checks:
+    one damping ratio, or a list of one per mode of the file (``n_modes``, in the file's order)."""
     try:
         if "rho" in data:
             _validate.air_density(_json_number(data, "rho", where), where)
-        if "damping_ratio" in data:
+        if isinstance(data.get("damping_ratio"), list):
+            ratios = data["damping_ratio"]
+            if len(ratios) != n_modes:
+                raise ModesDataError(f"{where}: damping_ratio has {len(ratios)} values, one per mode needs "
+                                     f"{n_modes} (or give one ratio for all)")
+            for k, ratio in enumerate(ratios):
+                if not (_validate.is_number(ratio) and np.isfinite(ratio)):
+                    raise ModesDataError(f"{where}: damping_ratio[{k}] must be a finite number, got "
+                                         f"{_validate.kind_of(ratio)} {_validate.show(ratio)}")
+                _validate.damping_ratio(float(ratio), f"{where}: damping_ratio[{k}]")
+        elif "damping_ratio" in data:
             _validate.damping_ratio(_json_number(data, "damping_ratio", where), f"{where}: damping_ratio")
     except ModesDataError:
         raise
@@ -109,7 +120,7 @@ def read_deck_samples(path) -> tuple[str, dict]:
     """``(where, fields)`` of a modes-at-deck-nodes file, fields as keywords of ``Modes.from_deck_samples``."""
     data, where = _read_json(path, "Modes.from_json")
     _known(data, DECK_SAMPLES_KEYS, where)
-    _check_settings(data, where)
+    _check_settings(data, where, len(data["modes"]) if isinstance(data.get("modes"), list) else None)
     B = _json_positive(data, "B", where)
     nodes = _json_list(data, "deck_nodes", where)
     for k, node in enumerate(nodes):
@@ -146,7 +157,7 @@ def read_section_model(path) -> dict:
     """Keywords of ``Modes.section`` from a section-model file."""
     data, where = _read_json(path, "Modes.section_from_json")
     _known(data, SECTION_MODEL_KEYS, where)
-    _check_settings(data, where)
+    _check_settings(data, where, len(data["omega"]) if isinstance(data.get("omega"), dict) else None)
     B = _json_positive(data, "B", where)
     mass, omega = data.get("mass"), data.get("omega")
     for name, value in (("mass", mass), ("omega", omega)):
