@@ -57,6 +57,8 @@ def test_a_coefficient_table_relative_to_the_wind_file(tmp_path):
     ({"turbulence": TURBULENCE, "coefficients": {"B": 31, "D": 4, "CD": 1}}, ["coefficients", "missing 'CL'"]),
     ({"turbulence": TURBULENCE, "coefficients": {"B": -31, "D": 4, "CD": 1, "CL": 0, "CM": 0}},
      ["coefficients", "B = -31 m must be positive"]),
+    ({"turbulence": TURBULENCE, "coefficients": {"B": 31, "D": 4, "CD": -0.36, "CL": 0, "CM": 0}},
+     ["coefficients: CD = -0.36 is negative", "check its sign"]),
     ({"turbulence": TURBULENCE, "coefficients": "nothing.csv"}, ["coefficients.file", "nothing.csv", "no such file"]),
     ({"turbulence": TURBULENCE, "coefficients": {"file": "c.csv", "incidence": "zero"}},
      ["coefficients.incidence must be a number"]),
@@ -67,7 +69,7 @@ def test_every_mistake_names_the_file_and_the_key(tmp_path, data, words):
     with pytest.raises(WindDataError) as error:
         read_wind(path)
     message = str(error.value)
-    assert str(path) in message
+    assert str(path) in message and "StaticCoefficients" not in message  # the file's words, not the class's
     for word in words:
         assert word in message, message
 

@@ -80,6 +80,13 @@ def test_coefficients_from_a_table(tmp_path):
     bad.write_text("incidence,CD,CL,CM\n0,0.5,0.1,0.0\n2,x,0.2,0.0\n")
     with pytest.raises(WindDataError, match=r"bad.csv, line 3, column CD: 'x' is not a number"):
         StaticCoefficients.from_csv(bad, B=31, D=4)
+    # drag is along the mean wind: a negative CD is a sign slip, in a table or given alone
+    bad.write_text("incidence,CD,CL,CM\n0,0.5,0.1,0.0\n2,-0.5,0.2,0.0\n")
+    with pytest.raises(WindDataError, match=r"bad.csv, line 3, column CD: -0.5 is negative"):
+        StaticCoefficients.from_csv(bad, B=31, D=4)
+    with pytest.raises(WindDataError, match=r"CD = -0.36 is negative"):
+        StaticCoefficients(B=31, D=4, CD=-0.36, CL=0.0, CM=0.0)
+    assert StaticCoefficients(B=31, D=4, CD=0.0, CL=0.0, CM=0.0).CD == 0.0  # a flat plate's
 
 
 def test_mapping_to_eq1_axes_and_admittances():

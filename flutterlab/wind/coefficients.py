@@ -45,8 +45,13 @@ class StaticCoefficients:
     incidence: float = 0.0
     source: str = ""
 
+    @staticmethod
+    def where(source="") -> str:
+        """How the constructor's errors begin (a reader that names the file itself strips it)."""
+        return f"StaticCoefficients{f' ({source})' if source else ''}"
+
     def __post_init__(self):
-        where = f"StaticCoefficients{f' ({self.source})' if self.source else ''}"
+        where = self.where(self.source)
         for name in ("B", "D"):
             value = _validate.number(getattr(self, name), name, where, WindDataError, limit=1e4)
             if value <= 0:
@@ -55,6 +60,9 @@ class StaticCoefficients:
         for name in ("CD", "CL", "CM", "dCD", "dCL", "dCM", "incidence"):
             object.__setattr__(self, name, _validate.number(getattr(self, name), name, where, WindDataError,
                                                             limit=1e3))
+        if self.CD < 0:
+            raise WindDataError(f"{where}: CD = {self.CD:g} is negative; a drag coefficient (wind-tunnel axes: "
+                                f"along the mean wind) is positive: check its sign")
 
     # -- in Eq. (1)'s axes --------------------------------------------------------------------
     def eq1(self):
@@ -132,6 +140,10 @@ class StaticCoefficients:
             for j, column in enumerate(TABLE_COLUMNS):
                 table[i, j] = _parse(cells[names.index(column)], source, f"line {number}", column)
         alpha = table[:, 0]
+        negative = np.flatnonzero(table[:, 1] < 0)
+        if negative.size:
+            raise WindDataError(f"{source}, line {rows[negative[0]][0]}, column CD: {table[negative[0], 1]:g} is "
+                                f"negative; a drag coefficient (along the mean wind) is positive: check its sign")
         step = np.flatnonzero(np.diff(alpha) <= 0)
         if step.size:
             raise WindDataError(f"{source}, line {rows[step[0] + 1][0]}, column incidence: {alpha[step[0] + 1]:g} "

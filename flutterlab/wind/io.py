@@ -69,9 +69,13 @@ def _numbers(entry, keys, where, required=()):
     return out
 
 
-def _rewhere(error, where):
-    """A constructor's message, prefixed with the file and key it came from."""
-    return WindDataError(f"{where}: {error}")
+def _rewhere(error, where, constructor=""):
+    """A constructor's message, prefixed with the file and key it came from instead of ``constructor``
+    (how the constructor's own messages begin, when they do)."""
+    text = str(error)
+    if constructor and text.startswith(constructor + ": "):
+        text = text[len(constructor) + 2:]
+    return WindDataError(f"{where}: {text}")
 
 
 def read_wind(path) -> Wind:
@@ -122,4 +126,4 @@ def _coefficients(entry, path, here) -> StaticCoefficients:
     try:
         return StaticCoefficients(**values, source=f"{path}")
     except WindDataError as error:
-        raise _rewhere(error, here) from None
+        raise _rewhere(error, here, StaticCoefficients.where(f"{path}")) from None
