@@ -499,7 +499,7 @@ API = [
     Case("use=[]", lambda tmp: multimode(section(), use=[]), ModeSelectionError, ("empty",)),
     Case("use a numpy mask", lambda tmp: multimode(section(), use=np.array([True, False, True])), ModeSelectionError,
          ("mode selection True", "0-based")),
-    Case("use twice", lambda tmp: multimode(section(), use=[0, 0]), ModeSelectionError, ("names a mode twice",)),
+    Case("use twice", lambda tmp: multimode(section(), use=[0, 0]), ModeSelectionError, ("names mode 'V-1' twice",)),
     Case("K 2-D", lambda tmp: multimode(section(), K=np.geomspace(0.3, 1.0, 10).reshape(2, 5)),
          AnalysisInputError, ("K must be a 1-D array", "(2, 5)")),
     Case("K text", lambda tmp: multimode(section(), K=["0.5", "0.6"]), AnalysisInputError, ("K[0]", "text")),

@@ -84,8 +84,13 @@ def test_no_onset_on_a_truncated_table_shows_the_factor_only_as_far_as_every_bra
 def test_the_summary_refuses_what_is_not_a_design_input(flat_plate):
     with pytest.raises(AnalysisInputError, match="U_ref"):
         design_summary(flat_plate, -50.0)
-    with pytest.raises(AnalysisInputError, match="damping ratios"):
+    with pytest.raises(AnalysisInputError, match="thresholds: 5 is not a plausible damping ratio"):
         design_summary(flat_plate, 50.0, thresholds=[0, 5])
+    # 0.5 is 50 %: a slip for 0.5 %, like any damping ratio above 0.2 (flutterlab._validate.damping_ratio)
+    with pytest.raises(AnalysisInputError, match="0.5 is not a plausible damping ratio .*give 0.005"):
+        design_summary(flat_plate, 50.0, thresholds=[0, 0.5])
+    with pytest.raises(AnalysisInputError, match="factor = 0 must be positive"):
+        design_summary(flat_plate, 50.0, factor=0)
 
 
 def test_lines_say_the_margin_and_every_crossing(summary):

@@ -625,6 +625,21 @@ def test_check_and_flutter_number_the_modes_alike(tmp_path, capsys):
     assert int(participation.loc[participation["label"] == "T-S-1", "mode"].iloc[0]) == number
 
 
+@pytest.mark.parametrize("use, words", [
+    ("", ["--use '' names no mode"]),
+    ("1,1", ["the mode selection names mode 'L-S-1' twice"]),
+    ("1,L-S-1", ["the mode selection names mode 'L-S-1' twice"]),
+    ("3,13", ["'3,13': 13 is no mode number", "there are 12 modes, numbered 1 to 12"]),
+])
+def test_a_mode_selection_is_refused_in_the_numbers_the_user_gave(capsys, use, words):
+    """--use counts modes from 1, as check prints them: its errors never show Python's 0-based indices."""
+    status, out, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--use", use], capsys)
+    assert status == 1 and out == ""
+    for word in words:
+        assert word in err, err
+    assert "[0" not in err and "0..11" not in err
+
+
 def test_a_models_sweep_on_a_cluster_prints_the_serial_results(capsys, inprocess_client):
     """--cluster local (worker processes) and --cluster ADDRESS (here an in-process scheduler's) give
     the serial run's output, with one line more saying where the sweep was solved."""

@@ -121,6 +121,11 @@ def test_section_with_the_design_summary(capsys):
     ({"--coefficients": "MISSING"}, ["missing.csv", "no such file"]),
     ({"--thresholds": "0,half"}, ["--thresholds"]),
     ({"--subdivisions": "0"}, ["--subdivisions 0", ">= 1"]),
+    ({"--U-ref": "-45"}, ["--U-ref = -45 m/s must be positive"]),
+    ({"--factor": "0"}, ["--factor = 0 must be positive"]),
+    ({"--thresholds": "0,0.5"}, ["--thresholds: 0.5 is not a plausible damping ratio", "for 0.5 %, give 0.005"]),
+    ({"--use": ""}, ["--use '' names no mode", "leave --use out"]),
+    ({"--use": "1,4"}, ["'1,4': 4 is no mode number", "there are 3 modes, numbered 1 to 3"]),
 ])
 def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     broken = tmp_path / "broken.json"
@@ -139,3 +144,5 @@ def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     assert "Traceback" not in err
     for word in words:
         assert word in err, err
+    if {"--U-ref", "--factor", "--thresholds", "--use", "--subdivisions"} & set(change):
+        assert out == ""  # the options are refused before the analysis runs, not after it printed its results

@@ -212,6 +212,7 @@ def _inputs(args):
 def run_flutter(args) -> int:
 
     workflow = app.workflow
+    _check_use(args)
     inputs = _inputs(args)
     result = workflow.analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K,
                               progress=not args.quiet, cluster=args.cluster, workers=args.workers)
@@ -229,14 +230,34 @@ def _check_subdivisions(args):
                               "interval between deck nodes; 1 integrates the coherence at the nodes only)")
 
 
+def _check_use(args):
+    if args.use is not None and not args.use.strip(", "):
+        raise FlutterlabError(f"--use {args.use!r} names no mode: give labels or numbers from 1 (as `flutterlab "
+                              "check` prints them), or leave --use out to combine all")
+
+
+def _design_thresholds(args) -> list:
+    """``--thresholds`` as damping ratios, with ``--U-ref`` and ``--factor`` checked before any analysis."""
+    try:
+        thresholds = [float(t) for t in args.thresholds.split(",") if t.strip()]
+    except ValueError:
+        raise ValueError(f"--thresholds {args.thresholds!r}: give damping ratios, comma-separated") from None
+    if args.U_ref is not None:
+        flutterlab.buffeting.design_settings(args.U_ref, args.factor, thresholds,
+                                             names=("--U-ref", "--factor", "--thresholds"), where="")
+    return thresholds
+
+
 def run_buffeting(args) -> int:
     _check_subdivisions(args)
+    _check_use(args)
+    thresholds = _design_thresholds(args)
     workflow, buffeting = app.workflow, flutterlab.buffeting
     inputs = workflow.read_inputs(modes_file=args.modes, section_file=args.section, derivatives_file=args.derivatives,
                                   missing=args.missing, extrapolate=args.extrapolate)
     wind = workflow.read_wind_inputs(args.wind, args.coefficients, args.incidence, B=inputs.modes.B_ref)
     modes = workflow.buffeting_inputs(inputs, wind, args.continuation)
-    use, damping = workflow.parse_use(args.use), workflow.parse_damping(args.damping)
+    use, damping = workflow.parse_use(args.use, len(modes)), workflow.parse_damping(args.damping)
     result = buffeting.buffeting(modes, workflow.parse_speeds(args.speeds), wind=wind.turbulence,
                                  coefficients=wind.coefficients, admittance=args.admittance or wind.admittance,
                                  rho=args.rho, damping=damping, use=use, subdivisions=args.subdivisions)
@@ -245,10 +266,6 @@ def run_buffeting(args) -> int:
         print("beyond the table's largest reduced velocity: the quasi-steady derivatives of the static coefficients")
     print("\n".join(workflow.describe_buffeting(result, wind, args.nodes)))
     if args.U_ref is not None:
-        try:
-            thresholds = [float(t) for t in args.thresholds.split(",") if t.strip()]
-        except ValueError:
-            raise ValueError(f"--thresholds {args.thresholds!r}: give damping ratios, comma-separated") from None
         summary = buffeting.design_summary(modes, args.U_ref, factor=args.factor, thresholds=thresholds, use=use,
                                            rho=args.rho, damping=damping)
         print("design summary:")
@@ -261,6 +278,8 @@ def run_buffeting(args) -> int:
 
 def run_report(args) -> int:
     _check_subdivisions(args)
+    _check_use(args)
+    _design_thresholds(args)
     try:
         import ipykernel, jupytext, nbconvert, papermill  # noqa: F401, E401
     except ImportError as error:

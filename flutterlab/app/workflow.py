@@ -55,10 +55,11 @@ class Inputs:
     notes: list = field(default_factory=list)
 
 
-def parse_use(text):
+def parse_use(text, count=None):
     """``"V-S-1,T-S-1"`` or ``"1,2,3"`` (labels, or mode numbers from 1 as ``flutterlab check`` and the
     console print them) -> a selection for :meth:`flutterlab.modes.Modes.select` (labels, or 0-based
-    indices: Python's); empty or None -> None (all).  A list is the Python API's, passed on as it is."""
+    indices: Python's); empty or None -> None (all).  A list is the Python API's, passed on as it is.
+    ``count``: the modes there are, when known: a number beyond them is refused in the text's terms."""
     if text is None or (isinstance(text, str) and not text.strip()):
         return None
     if not isinstance(text, str):
@@ -71,6 +72,9 @@ def parse_use(text):
         elif int(item) < 1:
             raise ModeSelectionError(f"mode selection {text!r}: {item} is no mode number; modes are numbered "
                                      "from 1, as `flutterlab check` prints them (or give their labels)")
+        elif count is not None and int(item) > count:
+            raise ModeSelectionError(f"mode selection {text!r}: {item} is no mode number; there are {count} modes, "
+                                     f"numbered 1 to {count} as `flutterlab check` prints them (or give their labels)")
         else:
             selection.append(int(item) - 1)
     return selection
@@ -192,7 +196,8 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
     # lazy attribute `direct` is that module, not the function
 
-    use, damping, K = parse_use(use), parse_damping(damping), parse_K(K)
+    use = parse_use(use, len(inputs.modes) if inputs.kind != "model" else None)
+    damping, K = parse_damping(damping), parse_K(K)
     client, n_workers, where = parse_cluster(cluster, workers, inputs.kind)
     if inputs.kind != "model":
         return multimode(inputs.modes, use=use, rho=rho, damping=damping, K=K)
@@ -670,7 +675,7 @@ def buffeting_report(inputs: Inputs, wind_file, coefficients_file=None, incidenc
         # held, as `flutterlab buffeting` does by default (its smallest K continue by `continuation`)
         inputs = dataclasses.replace(inputs, derivatives=derivatives.with_extrapolation("hold"))
     modes = buffeting_inputs(inputs, wind, continuation)
-    use, damping = parse_use(use) if isinstance(use, str) else use, parse_damping(damping) if isinstance(
+    use, damping = parse_use(use, len(modes)) if isinstance(use, str) else use, parse_damping(damping) if isinstance(
         damping, str) else damping
     if speeds is None or (isinstance(speeds, str) and not speeds.strip()):
         top = multimode(modes, use=use, rho=rho, damping=damping)

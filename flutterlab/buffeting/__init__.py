@@ -4,13 +4,13 @@ forces of all 18 derivatives (:mod:`.analysis`), the mean-wind static response a
 (:mod:`.design`: flutter margin, damping thresholds)."""
 
 from .analysis import buffeting
-from .design import DesignSummary, design_summary, stable_speeds
+from .design import DesignSummary, design_settings, design_summary, stable_speeds
 from .peak import davenport_peak_factor
 from .result import BuffetingResult
 from .static import divergence_speed, fe_static_matrices, mean_deck_response, mean_response, section_divergence_speed
 
 __all__ = ["buffeting", "BuffetingResult", "mean_response", "mean_deck_response", "fe_static_matrices", "divergence_speed", "section_divergence_speed",
-           "davenport_peak_factor", "design_summary", "DesignSummary", "stable_speeds"]
+           "davenport_peak_factor", "design_settings", "design_summary", "DesignSummary", "stable_speeds"]
 
 
 import sys as _sys

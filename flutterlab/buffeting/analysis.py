@@ -198,13 +198,13 @@ def _onset_check(modes, speeds, rho, xi, aero):
     if critical is not None and critical.U <= speeds[-1] * (1 + 1e-12):
         raise AnalysisInputError(
             f"buffeting: U = {speeds[-1]:g} m/s is at or above the flutter onset U_f = {critical.U:.5g} m/s "
-            f"(p-k, branch {critical.branch} '{critical.mode}', f = {critical.omega / (2 * np.pi):.4g} Hz): the "
+            f"(p-k, the branch of mode '{critical.mode}', f = {critical.omega / (2 * np.pi):.4g} Hz): the "
             f"response is unbounded there; give speeds below U_f")
     at = table[np.isin(table["U"], speeds) & table["converged"]]
     negative = at[at["damping_ratio"] <= 0]
     if len(negative):
         r = negative.iloc[0]
-        raise AnalysisInputError(f"buffeting: at U = {r.U:g} m/s branch {r.branch} '{r['mode']}' has damping "
+        raise AnalysisInputError(f"buffeting: at U = {r.U:g} m/s the branch of mode '{r['mode']}' has damping "
                                  f"{r.damping_ratio:.3g} <= 0 (at or above its flutter onset)")
     return table, critical
 

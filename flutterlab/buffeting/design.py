@@ -96,6 +96,27 @@ def _crossings(table, thresholds, onsets):
     return frame.sort_values(["U", "branch"]).reset_index(drop=True)
 
 
+def design_settings(U_ref, factor=1.0, thresholds=THRESHOLDS, names=("U_ref", "factor", "thresholds"),
+                    where="design_summary: "):
+    """``(U_ref, factor, thresholds)`` of :func:`design_summary`, checked (the command line checks its
+    options with it, ``names`` theirs, before an analysis runs): a positive speed and factor, and
+    damping ratios of magnitude at most MAX_DAMPING_RATIO (0.5 is 50 %: a slip for 0.5 %)."""
+    context = where.rstrip(": ") or "options"
+    U_ref = _validate.number(U_ref, names[0], context, AnalysisInputError)
+    factor = _validate.number(factor, names[1], context, AnalysisInputError)
+    for name, value, unit in ((names[0], U_ref, " m/s"), (names[1], factor, "")):
+        if value <= 0:
+            raise AnalysisInputError(f"{where}{name} = {value:g}{unit} must be positive")
+    levels = np.atleast_1d(_validate.numbers_array(thresholds, names[2], context, AnalysisInputError))
+    if levels.ndim != 1:
+        raise AnalysisInputError(f"{where}{names[2]} are damping ratios, one list of them, got {levels.tolist()}")
+    for level in levels:
+        if abs(level) > _validate.MAX_DAMPING_RATIO:
+            raise AnalysisInputError(f"{where}{names[2]}: {level:g} is not a plausible damping ratio (above "
+                                     f"{_validate.MAX_DAMPING_RATIO:g}); for {level:g} %, give {level / 100:g}")
+    return U_ref, factor, levels
+
+
 def design_summary(modes, U_ref, factor=1.0, thresholds=THRESHOLDS, use=None, rho=None, damping=None,
                    aero="consistent", n_speeds=120, beyond=1.1) -> DesignSummary:
     """The flutter margin against ``U_ref`` (m/s) and ``factor``, and each branch's damping thresholds.
@@ -104,14 +125,7 @@ def design_summary(modes, U_ref, factor=1.0, thresholds=THRESHOLDS, use=None, rh
     modes' own rho and damping); ``thresholds`` damping ratios (0.005 for 0.5 %).  The module
     docstring states the speeds searched and the accuracy of the crossings.
     """
-    where = "design_summary"
-    U_ref = _validate.number(U_ref, "U_ref", where, AnalysisInputError)
-    factor = _validate.number(factor, "factor", where, AnalysisInputError)
-    if U_ref <= 0 or factor <= 0:
-        raise AnalysisInputError(f"{where}: U_ref = {U_ref:g} m/s and factor = {factor:g} must be positive")
-    levels = np.atleast_1d(_validate.numbers_array(thresholds, "thresholds", where, AnalysisInputError))
-    if levels.ndim != 1 or np.any(np.abs(levels) >= 1):
-        raise AnalysisInputError(f"{where}: thresholds are damping ratios (0.005 for 0.5 %), got {levels.tolist()}")
+    U_ref, factor, levels = design_settings(U_ref, factor, thresholds)
     run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)
     sweep = multimode(run.modes, rho=run.rho, damping=run.xi, aero=run.aero)
     U_top = sweep.critical.U if sweep.critical is not None else sweep.U_searched[1]

@@ -285,7 +285,8 @@ class Modes:
             else:
                 raise ModeSelectionError(f"mode selection {_validate.show(item)}: give 0-based indices or labels")
         if len(set(index)) != len(index):
-            raise ModeSelectionError(f"mode selection {_validate.show(use)} names a mode twice")
+            twice = next(i for k, i in enumerate(index) if i in index[:k])
+            raise ModeSelectionError(f"the mode selection names mode {self.labels[twice]!r} twice")
         return np.asarray(index)
 
     def plot(self, modes=None, ax=None):
