@@ -77,6 +77,11 @@ def _cross(a, b) -> np.ndarray:
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+def _vector(v) -> str:
+    """A direction as a user writes it, ``(1, 0, 0)``."""
+    return "(" + ", ".join(f"{float(c):.6g}" for c in v) + ")"
+
+
 def section_directions(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck element"):
     """Unit vectors ``(d_h, d_p, d_alpha)`` of a deck strip, in global axes.
 
@@ -89,13 +94,13 @@ def section_directions(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck elemen
     w = _unit(wind, "the wind direction", where)
     w_perp = w - (w @ e_x) * e_x
     if np.linalg.norm(w_perp) < 1e-6:
-        raise ModelError(f"{where}: the wind direction {tuple(w)} is parallel to the deck axis")
+        raise ModelError(f"{where}: the wind direction {_vector(w)} is parallel to the deck axis")
     d_p = w_perp / np.linalg.norm(w_perp)
     u = np.asarray(up, dtype=float)
     u_perp = u - (u @ e_x) * e_x - (u @ d_p) * d_p
     if np.linalg.norm(u_perp) < 1e-6 * max(np.linalg.norm(u), 1.0):
         raise ModelError(
-            f"{where}: the upward reference {tuple(u)} lies in the plane of the deck axis and the wind"
+            f"{where}: the upward reference {_vector(u)} lies in the plane of the deck axis and the wind"
         )
     d_up = u_perp / np.linalg.norm(u_perp)
     return -d_up, d_p, _cross(d_up, d_p)

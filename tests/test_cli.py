@@ -625,6 +625,23 @@ def test_check_and_flutter_number_the_modes_alike(tmp_path, capsys):
     assert int(participation.loc[participation["label"] == "T-S-1", "mode"].iloc[0]) == number
 
 
+@pytest.mark.parametrize("change, words", [
+    (lambda d: d.update(supports=[]), ["mechanism", "move freely"]),
+    (lambda d: d["decks"]["airfoil"].update(wind=[1, 0, 0]), ["the wind direction (1, 0, 0) is parallel to the deck axis"]),
+])
+def test_a_model_found_wrong_in_its_assembly_is_named_by_its_file(tmp_path, capsys, change, words):
+    """What only the assembly finds (a mechanism, a deck's wind along its axis) names the model's file too."""
+    data = json.loads(AIRFOIL.read_text())
+    change(data)
+    path = tmp_path / "broken_model.json"
+    path.write_text(json.dumps(data))
+    status, out, err = run(["flutter", "--model", path, "--quiet"], capsys)
+    assert status == 1 and err.startswith(f"flutterlab flutter: error: {path}: "), err
+    for word in words:
+        assert word in err, err
+    assert "np.float64" not in err
+
+
 @pytest.mark.parametrize("use, words", [
     ("", ["--use '' names no mode"]),
     ("1,1", ["the mode selection names mode 'L-S-1' twice"]),

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validate
-from ..errors import AnalysisInputError, ModeSelectionError, WindDataError
+from ..errors import AnalysisInputError, ModelError, ModeSelectionError, WindDataError
 from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, SUBDIVISIONS
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
@@ -208,8 +208,13 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     for name, value in (("rho", rho), ("damping", damping)):
         context[name] = MODEL_DEFAULTS[name] if value is None else value
         context[f"{name}_source"] = "default" if value is None else "caller"
-    result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches, K=K,
-                    progress=progress, client=client, n_workers=n_workers)
+    try:
+        result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches, K=K,
+                        progress=progress, client=client, n_workers=n_workers)
+    except ModelError as error:  # found in assembling the model (a mechanism, a deck's wind): name its file
+        if inputs.path is not None and str(inputs.path) not in str(error):
+            error.args = (f"{inputs.path}: {error}",)
+        raise
     if where is not None:
         context["cluster"] = where
     result.inputs = context
