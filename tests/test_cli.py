@@ -642,6 +642,24 @@ def test_a_model_found_wrong_in_its_assembly_is_named_by_its_file(tmp_path, caps
     assert "np.float64" not in err
 
 
+def test_check_says_what_a_model_without_mass_cannot_do(tmp_path, capsys):
+    """A model without any mass is INVALID (no modes, no analysis); one with massless DOFs (no mass
+    moment of inertia) has natural modes, and check says that `flutter --model` refuses it, as it does."""
+    data = json.loads(AIRFOIL.read_text())
+    section = data["sections"]["s1"]
+    no_inertia = tmp_path / "no_inertia.json"
+    no_inertia.write_text(json.dumps({**data, "sections": {"s1": {**section, "mass_inertia": 0}}}))
+    massless = tmp_path / "massless.json"
+    massless.write_text(json.dumps({**data, "sections": {"s1": {**section, "mass": 0, "mass_inertia": 0}}}))
+    status, out, _ = run(["check", massless], capsys)
+    assert status == 1 and f"{massless}: INVALID: none of its 48 DOFs has mass" in out
+    status, out, _ = run(["check", no_inertia], capsys)
+    assert status == 0 and "flutter --model: 8 of 48 DOFs have no mass (e.g. node 2 rx)" in out
+    assert "the 8 lowest natural modes" in out
+    status, _, err = run(["flutter", "--model", no_inertia, "--quiet"], capsys)
+    assert status == 1 and "8 of 48 DOFs have no mass (e.g. node 2 rx)" in err
+
+
 @pytest.mark.parametrize("use, words", [
     ("", ["--use '' names no mode"]),
     ("1,1", ["the mode selection names mode 'L-S-1' twice"]),

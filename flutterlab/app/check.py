@@ -116,6 +116,14 @@ def _check_model(path, missing="error", extrapolate="raise") -> list[str]:
         lines.append(f"  deck {deck.name or k}: B = {deck.B:g} m, derivatives {deck.source or '(none)'}")
 
     massive = int((asm.M.diagonal() > 0).sum())
+    if massive == 0:
+        raise FlutterlabError(f"none of its {asm.n} DOFs has mass, so it has no natural modes and no flutter "
+                              "analysis: give its sections a mass per length, or add point masses")
+    if massive < asm.n:
+        try:
+            asm.check_mass("flutter --model")
+        except FlutterlabError as error:
+            lines.append(f"  {error} (its natural modes, below, have mass)")
     if massive:
         modes = flutterlab.modal(model, min(CHECK_MODES, massive))
         table = modes.table[["label", "omega", "f_Hz"]].rename(columns=CSV_UNITS)

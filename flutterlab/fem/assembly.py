@@ -294,6 +294,16 @@ class Assembly:
         return self.dof_name(int(self._reduced_rows[column]))
 
     # -- mechanism check --------------------------------------------------------------
+    def check_mass(self, where: str = "direct") -> None:
+        """A ModelError where a DOF has no mass: the full-order problem (Eq. 13) needs M + A_ae invertible
+        (a modal analysis of such a model does not: it keeps the modes with mass)."""
+        massless = np.flatnonzero(self.M.diagonal() <= 0)
+        if massless.size:
+            raise ModelError(
+                f"{where}: {massless.size} of {self.n} DOFs have no mass (e.g. {self.reduced_dof_name(int(massless[0]))}); "
+                "the full-order problem needs M + A_ae invertible: give them mass, or use multimode"
+            )
+
     def check_mechanism(self) -> None:
         """Raise ModelError naming the unrestrained DOFs if ``K`` is singular.
 

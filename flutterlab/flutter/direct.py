@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
-from ..errors import AnalysisInputError, ModelError
+from ..errors import AnalysisInputError
 from .. import _validate
 from ..cluster import Pool, dask_client
 from ..fem.modal import natural_modes
@@ -317,12 +317,8 @@ def direct_problem(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consiste
 def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
     asm, rho = checked.asm, checked.rho
     B_ref = asm.B_ref
-    massive = int(np.count_nonzero(asm.M.diagonal() > 0))
-    if massive < asm.n:
-        raise ModelError(
-            f"direct: {asm.n - massive} of {asm.n} DOFs have no mass (e.g. {asm.reduced_dof_name(int(np.flatnonzero(asm.M.diagonal() <= 0)[0]))}); "
-            "the full-order problem needs M + A_ae invertible: give them mass, or use multimode"
-        )
+    asm.check_mass("direct")
+    massive = asm.n
     chosen = solver if solver != "auto" else ("dense" if asm.n < AUTO_SPARSE_DOF else "sparse")
     if n_branches is None and chosen == "sparse":
         raise AnalysisInputError("direct: n_branches=None (every branch) needs solver='dense'")
