@@ -298,6 +298,29 @@ def test_u_w_uncorrelated_by_default(three_dof_section):
     np.testing.assert_allclose(default**2, u_only**2 + w_only**2, rtol=1e-10)
 
 
+def test_coefficients_of_another_width_than_the_modes_are_warned_and_used_as_given(three_dof_section):
+    """Coefficients per B = 18 m for a deck whose derivatives are per 31 m: the loads use 18 m (q B C, the
+    coefficients' own normalization, so that the same physical forces give the same response) and a
+    FlutterlabWarning says so; the coefficients of the modes' width give no warning."""
+    import warnings
+
+    from flutterlab.errors import FlutterlabWarning
+
+    wind = Turbulence(Iu=0.1, Iw=0.05, Lux=50.0, Lwx=50.0)
+    own = StaticCoefficients(B=B, D=4.0, CD=0.6, CL=0.07, CM=0.03, dCD=2.1, dCL=4.4, dCM=1.2)
+    scale = B / 18.0  # the same forces per metre, lift per 18 m and moment per 18 m squared (drag is per D)
+    other = StaticCoefficients(B=18.0, D=4.0, CD=0.6, CL=0.07 * scale, CM=0.03 * scale ** 2,
+                               dCD=2.1, dCL=4.4 * scale, dCM=1.2 * scale ** 2, source="per 18 m")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FlutterlabWarning)
+        expected = flutterlab.buffeting(three_dof_section, [25.0], wind=wind, coefficients=own, rho=RHO, damping=0.01)
+    with pytest.warns(FlutterlabWarning, match=r"per B = 18 m \(per 18 m\), the modes' flutter derivatives per "
+                                               rf"B = {B:g} m: the loads use 18 m"):
+        given = flutterlab.buffeting(three_dof_section, [25.0], wind=wind, coefficients=other, rho=RHO, damping=0.01)
+    np.testing.assert_allclose(given.rms[["h", "p", "alpha"]].to_numpy(), expected.rms[["h", "p", "alpha"]].to_numpy(),
+                               rtol=1e-10)
+
+
 def test_u_w_cross_spectrum_adds_twice_its_real_part(three_dof_section):
     # one mode: the lift is a u + b w, so sigma^2 = sigma_u^2 + sigma_w^2 + 2 r sign(ab) sigma_u sigma_w
     # (S_w / S_u constant: the u and w responses have the same spectral shape); the co-spectrum enters as

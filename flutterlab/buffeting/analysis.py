@@ -43,12 +43,14 @@ is the largest relative change of any RMS when every other frequency is dropped.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pandas as pd
 from scipy.interpolate import CubicSpline
 
 from .. import _validate, defaults
-from ..errors import AnalysisInputError, ExtrapolationError, WindDataError
+from ..errors import AnalysisInputError, ExtrapolationError, FlutterlabWarning, WindDataError
 from ..flutter import inputs
 from ..flutter.multimode import ModalProblem
 from ..flutter.pk import aeroelastic_matrices, as_speeds, in_wind
@@ -63,6 +65,8 @@ N_BASE, N_PEAK = 300, 64
 PEAK_BANDWIDTHS = 40.0
 #: Points of the f / U grid on which the modal coherence matrices are interpolated.
 N_COHERENCE = 160
+#: The static coefficients' width B and the modes' may differ by this (relative) before a warning.
+WIDTH_TOLERANCE = 1e-3
 #: The sub-intervals between deck stations (defaults.SUBDIVISIONS, module docstring, "Loads"), and the most
 #: coherence values (ratios f / U times sub-station pairs) held in memory at once, 160 MB (the full bridge's
 #: 281 sub-stations: all 160 ratios of the grid at once; 2,000 sub-stations of a long finely meshed deck: 5 at
@@ -234,6 +238,11 @@ def buffeting(modes, U, wind=None, coefficients=None, admittance="unity", rho=No
     chi = admittance_function(admittance)
     run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)
     modes, omega, xi, rho, aero, B_ref = run.modes, run.omega, run.xi, run.rho, run.aero, run.B_ref
+    if abs(coefficients.B - B_ref) > WIDTH_TOLERANCE * B_ref:
+        warnings.warn(f"buffeting: the static coefficients are per B = {coefficients.B:g} m "
+                      f"({coefficients.source or 'as given'}), the modes' flutter derivatives per B = {B_ref:g} m: the "
+                      f"loads use {coefficients.B:g} m (q B C); where both should be the deck's width, one is wrong",
+                      FlutterlabWarning, stacklevel=2)
     speeds = as_speeds(U)
     U_d = divergence_speed(modes, coefficients, rho)
     if speeds[-1] >= U_d:
