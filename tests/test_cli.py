@@ -6,6 +6,7 @@ same files (the analyses themselves are tested against references in test_flutte
 
 import io
 import json
+from pathlib import Path
 import os
 import re
 import subprocess
@@ -673,6 +674,21 @@ def test_a_mode_selection_is_refused_in_the_numbers_the_user_gave(capsys, use, w
     for word in words:
         assert word in err, err
     assert "[0" not in err and "0..11" not in err
+
+
+def test_numbers_that_are_also_other_modes_labels_are_refused(tmp_path, capsys):
+    """Labels "12" ... "1": --use 3 could be mode 3 (label "10") or the mode labelled "3"; labels "1" ... "12"
+    in order mean the same either way."""
+    data = json.loads(Path(MODES).read_text())
+    reversed_labels, in_order = tmp_path / "reversed.json", tmp_path / "in_order.json"
+    reversed_labels.write_text(json.dumps({**data, "labels": [str(12 - k) for k in range(12)]}))
+    in_order.write_text(json.dumps({**data, "labels": [str(k + 1) for k in range(12)]}))
+    status, out, err = run(["flutter", "--modes", reversed_labels, "--derivatives", BB3, "--use", "3,10"], capsys)
+    assert status == 1 and "3 is mode number 3 (label '10') and the label of mode 10" in err, err
+    status, out, err = run(["flutter", "--modes", in_order, "--derivatives", BB3, "--use", "3,9"], capsys)
+    assert status == 0, err
+    status, expected, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--use", "3,9"], capsys)
+    assert printed_U(out) == printed_U(expected)
 
 
 def test_a_models_sweep_on_a_cluster_prints_the_serial_results(capsys, inprocess_client):

@@ -257,7 +257,7 @@ def run_buffeting(args) -> int:
                                   missing=args.missing, extrapolate=args.extrapolate)
     wind = workflow.read_wind_inputs(args.wind, args.coefficients, args.incidence, B=inputs.modes.B_ref)
     modes = workflow.buffeting_inputs(inputs, wind, args.continuation)
-    use, damping = workflow.parse_use(args.use, len(modes)), workflow.parse_damping(args.damping)
+    use, damping = workflow.parse_use(args.use, modes.labels), workflow.parse_damping(args.damping)
     result = buffeting.buffeting(modes, workflow.parse_speeds(args.speeds), wind=wind.turbulence,
                                  coefficients=wind.coefficients, admittance=args.admittance or wind.admittance,
                                  rho=args.rho, damping=damping, use=use, subdivisions=args.subdivisions)

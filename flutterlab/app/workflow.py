@@ -55,16 +55,19 @@ class Inputs:
     notes: list = field(default_factory=list)
 
 
-def parse_use(text, count=None):
+def parse_use(text, labels=None):
     """``"V-S-1,T-S-1"`` or ``"1,2,3"`` (labels, or mode numbers from 1 as ``flutterlab check`` and the
     console print them) -> a selection for :meth:`flutterlab.modes.Modes.select` (labels, or 0-based
     indices: Python's); empty or None -> None (all).  A list is the Python API's, passed on as it is.
-    ``count``: the modes there are, when known: a number beyond them is refused in the text's terms."""
+    ``labels``: the modes' labels, when known: a number beyond them is refused in the text's terms, and
+    so is a number that is also another mode's label (which of the two is meant, nobody can tell)."""
     if text is None or (isinstance(text, str) and not text.strip()):
         return None
     if not isinstance(text, str):
         return list(text)
     items = [item.strip() for item in text.split(",") if item.strip()]
+    labels = None if labels is None else list(labels)
+    count = None if labels is None else len(labels)
     selection = []
     for item in items:
         if not item.lstrip("-").isdigit():
@@ -72,6 +75,14 @@ def parse_use(text, count=None):
         elif int(item) < 1:
             raise ModeSelectionError(f"mode selection {text!r}: {item} is no mode number; modes are numbered "
                                      "from 1, as `flutterlab check` prints them (or give their labels)")
+        elif labels is not None and item in labels and labels.index(item) != int(item) - 1:
+            raise ModeSelectionError(
+                f"mode selection {text!r}: {item} is mode number {item} (label {labels[int(item) - 1]!r}) and the "
+                f"label of mode {labels.index(item) + 1}: with labels that are numbers, a selection cannot say "
+                "which is meant; give the modes other labels in the file (e.g. 'M1', 'M2', ...)"
+                if int(item) <= len(labels) else
+                f"mode selection {text!r}: {item} is the label of mode {labels.index(item) + 1} but no mode number "
+                f"(there are {len(labels)}): with labels that are numbers, give the modes other labels in the file")
         elif count is not None and int(item) > count:
             raise ModeSelectionError(f"mode selection {text!r}: {item} is no mode number; there are {count} modes, "
                                      f"numbered 1 to {count} as `flutterlab check` prints them (or give their labels)")
@@ -196,7 +207,7 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     # from the submodules: once `flutterlab.flutter.direct` is imported as a module, the package's
     # lazy attribute `direct` is that module, not the function
 
-    use = parse_use(use, len(inputs.modes) if inputs.kind != "model" else None)
+    use = parse_use(use, inputs.modes.labels if inputs.kind != "model" else None)
     damping, K = parse_damping(damping), parse_K(K)
     client, n_workers, where = parse_cluster(cluster, workers, inputs.kind)
     if inputs.kind != "model":
@@ -680,7 +691,7 @@ def buffeting_report(inputs: Inputs, wind_file, coefficients_file=None, incidenc
         # held, as `flutterlab buffeting` does by default (its smallest K continue by `continuation`)
         inputs = dataclasses.replace(inputs, derivatives=derivatives.with_extrapolation("hold"))
     modes = buffeting_inputs(inputs, wind, continuation)
-    use, damping = parse_use(use, len(modes)) if isinstance(use, str) else use, parse_damping(damping) if isinstance(
+    use, damping = parse_use(use, modes.labels) if isinstance(use, str) else use, parse_damping(damping) if isinstance(
         damping, str) else damping
     if speeds is None or (isinstance(speeds, str) and not speeds.strip()):
         top = multimode(modes, use=use, rho=rho, damping=damping)
