@@ -64,6 +64,11 @@ def _unique_labels(labels, m: int, where: str) -> list[str]:
     return labels
 
 
+#: The stations must spread along ``deck_axis`` over at least this fraction of their extent (the
+#: diagonal of their bounding box): less, and the axis is more than about 60 degrees off the deck.
+AXIS_SPREAD = 0.5
+
+
 def _stations_s(stations, s, xyz, deck_axis, where: str, node_ids=None):
     """Coordinate along the deck and the positions (or None) of the stations.
 
@@ -83,7 +88,13 @@ def _stations_s(stations, s, xyz, deck_axis, where: str, node_ids=None):
             axis = _validate.numbers_array(deck_axis, "deck_axis", where, ModesDataError)
             if axis.shape != (3,) or not np.any(axis):
                 raise ModesDataError(f"{where}: deck_axis must be three numbers, not all zero")
-            order = np.argsort(points @ axis, kind="stable")
+            along = points @ (axis / np.linalg.norm(axis))
+            extent = float(np.linalg.norm(np.ptp(points, axis=0))) if len(points) else 0.0
+            if np.ptp(along) < AXIS_SPREAD * extent:
+                raise ModesDataError(
+                    f"{where}: deck_axis {_validate.show(axis.tolist())} is not the direction of the deck: the stations "
+                    f"spread over {np.ptp(along):.4g} m along it, of their {extent:.4g} m extent")
+            order = np.argsort(along, kind="stable")
         else:
             order = np.arange(points.shape[0])
             _in_deck_order(points, where, node_ids)

@@ -486,7 +486,9 @@ class Modes:
         try:
             return cls.from_deck_samples(derivatives=derivatives, integration=integration, **fields)
         except FlutterlabError as error:
-            raise type(error)(f"{where}: {error}") from None
+            text = str(error)  # the file's words, not the constructor's name
+            text = text[len("Modes.from_deck_samples: "):] if text.startswith("Modes.from_deck_samples: ") else text
+            raise type(error)(f"{where}: {text}") from None
 
     @classmethod
     def section_from_json(cls, path, derivatives=None) -> "Modes":

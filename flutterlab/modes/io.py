@@ -99,7 +99,8 @@ def _json_list(data, key, where) -> list:
         raise ModesDataError(f"{where}: missing '{key}'")
     value = data[key]
     if not isinstance(value, list):
-        raise ModesDataError(f"{where}.{key} must be a list")
+        label = f"{where}.{key}" if ": " in where else f"{where}: {key}"  # top level: "file.json: modes"
+        raise ModesDataError(f"{label} must be a list, got {_validate.kind_of(value)} {_validate.show(value)}")
     return value
 
 
@@ -113,6 +114,10 @@ def _shape_column(entry: dict, name: str, n: int, here: str) -> np.ndarray:
     values = _json_list(entry, name, here)
     if len(values) != n:
         raise ModesDataError(f"{here}.{name} has {len(values)} values, deck_nodes has {n}")
+    nested = next((k for k, v in enumerate(values) if isinstance(v, (list, dict))), None)
+    if nested is not None:
+        raise ModesDataError(f"{here}.{name}[{nested}] is {_validate.kind_of(values[nested])} "
+                             f"{_validate.show(values[nested])}: give one number per deck node")
     return _validate.numbers_array(values, name, here, ModesDataError)
 
 
@@ -132,6 +137,8 @@ def read_deck_samples(path) -> tuple[str, dict]:
     entries = _json_list(data, "modes", where)
     if not entries:
         raise ModesDataError(f"{where}: 'modes' is empty")
+    if len(nodes) < 2:
+        raise ModesDataError(f"{where}: {len(nodes)} deck node{'' if len(nodes) == 1 else 's'}; the integrals along the deck need 2 at least")
     omega, generalized_mass, columns = [], [], {name: [] for name in COMPONENTS}
     numbers = [(j, _json_id(entry, "mode", f"{where}: modes[{j}]", None)) for j, entry in enumerate(entries)
                if isinstance(entry, dict) and "mode" in entry]
