@@ -643,6 +643,13 @@ def test_a_model_found_wrong_in_its_assembly_is_named_by_its_file(tmp_path, caps
     assert "np.float64" not in err
 
 
+def test_a_models_damping_is_one_ratio(capsys):
+    """--damping for a model is Rayleigh damping through modes 1 and 2: a list of ratios is refused in the
+    command line's words, not as Python's pairs ((omega_1, xi_1), (omega_2, xi_2))."""
+    status, out, err = run(["flutter", "--model", AIRFOIL, "--damping", "0.01,0.02", "--quiet"], capsys)
+    assert status == 1 and "a model's damping is one ratio" in err and "omega_1" not in err, err
+
+
 def test_check_says_what_a_model_without_mass_cannot_do(tmp_path, capsys):
     """A model without any mass is INVALID (no modes, no analysis); one with massless DOFs (no mass
     moment of inertia) has natural modes, and check says that `flutter --model` refuses it, as it does."""

@@ -215,6 +215,10 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     if use is not None:
         raise AnalysisInputError("a mode selection applies to modes and section files, not to a direct analysis "
                                  "of a model (every DOF takes part)")
+    if isinstance(damping, list):
+        raise AnalysisInputError(f"damping {_value(damping)}: a model's damping is one ratio, the Rayleigh damping "
+                                 "through its first two natural modes (one ratio per mode applies to modes and "
+                                 "section files)")
     context = {}
     for name, value in (("rho", rho), ("damping", damping)):
         context[name] = MODEL_DEFAULTS[name] if value is None else value
