@@ -12,6 +12,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from flutterlab.app.command import main
@@ -641,6 +642,26 @@ def test_a_model_found_wrong_in_its_assembly_is_named_by_its_file(tmp_path, caps
     for word in words:
         assert word in err, err
     assert "np.float64" not in err
+
+
+def test_no_flutter_on_extrapolated_derivatives_says_how_much_was_measured(tmp_path, capsys):
+    """The Storebaelt table's rows at Ured 5..20 moved to Ured 10..10.3 (measured for K 0.61 to 0.63 only),
+    held beyond: a search of K 0.1 to 2 finds no flutter, and says that 99 % of it (in log K) rests on
+    extrapolated derivatives, and that only a --K reaching lower searches higher (the rule is given)."""
+    lines = [line for line in Path(STOREBAELT).read_text().splitlines() if line and not line.startswith("#")]
+    rows = [line.split(",") for line in lines[1:5]]
+    narrow = tmp_path / "narrow.csv"
+    narrow.write_text("\n".join([lines[0]] + [",".join([f"{10 + 0.1 * k:.1f}"] + row[1:]) for k, row in
+                                                enumerate(rows)]) + "\n")
+    status, out, err = run(["flutter", "--section", SECTION, "--derivatives", narrow, "--extrapolate", "hold",
+                            "--K", "0.1,2"], capsys)
+    assert status == 0, err
+    assert "no flutter" in out and "(--extrapolate hold): on the command line, only --K KMIN,KMAX" in out
+    measured = (2 * np.pi / 10.3, 2 * np.pi / 10.0)
+    share = 1 - np.log(measured[1] / measured[0]) / np.log(2 / 0.1)
+    assert (f"reach beyond the measured K of {narrow} ({measured[0]:.4g} to {measured[1]:.4g})" in out
+            and f"{100 * share:.0f} % of that range (in log K) rests on derivatives extrapolated by the hold rule"
+            in out), out
 
 
 def test_a_models_damping_is_one_ratio(capsys):

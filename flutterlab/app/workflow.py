@@ -305,6 +305,24 @@ def derivative_tables(inputs: Inputs) -> list[tuple[str, object, float]]:
     return tables
 
 
+def extrapolated_search(inputs: Inputs, result) -> list[str]:
+    """Lines for a search with no critical state that reached beyond a table's measured K (by its
+    --extrapolate rule): "no flutter" there rests on derivatives nobody measured, over that share of it."""
+    lo_K, hi_K = result.K_searched
+    lines = []
+    for source, table, to_analysis in derivative_tables(inputs):
+        if table.is_analytic or table.extrapolate == "raise":
+            continue
+        lo, hi = (to_analysis * k for k in table.K_range)
+        inside = max(0.0, np.log(min(hi, hi_K) / max(lo, lo_K))) if min(hi, hi_K) > max(lo, lo_K) else 0.0
+        share = 1.0 - inside / np.log(hi_K / lo_K) if hi_K > lo_K else 0.0
+        if share > 1e-9:
+            lines.append(f"  the K searched, {lo_K:.4g} to {hi_K:.4g}, reach beyond the measured K of {source} "
+                         f"({lo:.4g} to {hi:.4g}):\n  {100 * share:.0f} % of that range (in log K) rests on "
+                         f"derivatives extrapolated by the {table.extrapolate} rule, which nobody measured")
+    return lines
+
+
 def extrapolated_at_critical(inputs: Inputs, result) -> str | None:
     """A sentence when the critical state lies where a derivative table was extrapolated (beyond its
     measured K, by the --extrapolate rule): the speed then rests on derivatives nobody measured."""
@@ -397,6 +415,13 @@ def describe_result(result, max_onsets: int = 6, inputs: Inputs | None = None) -
                 not table.is_analytic and table.extrapolate == "raise" for _, table, _ in derivative_tables(inputs)):
             lines.append("  on the command line, --extrapolate hold (or linear) with --K KMIN,KMAX reaching lower K\n"
                          "  searches higher, on extrapolated derivatives")
+        elif inputs is not None and partial_search(result.searched):
+            policies = sorted({table.extrapolate for _, table, _ in derivative_tables(inputs) if not table.is_analytic})
+            if policies:
+                lines.append(f"  the derivatives are extrapolated already (--extrapolate {', '.join(policies)}): on the "
+                             "command line, only --K KMIN,KMAX\n  reaching lower K searches higher")
+        if inputs is not None:
+            lines += extrapolated_search(inputs, result)
         return lines
     if c is None:
         lines = [f"no onset resolved: {result.message.partition('note:')[0].rstrip().rstrip(';')}"]
