@@ -664,6 +664,13 @@ def test_no_flutter_on_extrapolated_derivatives_says_how_much_was_measured(tmp_p
             in out), out
 
 
+def test_an_out_directory_that_is_a_file_is_refused_before_the_analysis(tmp_path, capsys):
+    taken = tmp_path / "results"
+    taken.write_text("an earlier run's notes")
+    status, out, err = run(["flutter", "--modes", MODES, "--derivatives", BB3, "--out", taken], capsys)
+    assert status == 1 and out == "" and f"--out {taken}: a file of that name exists" in err, err
+
+
 def test_a_models_damping_is_one_ratio(capsys):
     """--damping for a model is Rayleigh damping through modes 1 and 2: a list of ratios is refused in the
     command line's words, not as Python's pairs ((omega_1, xi_1), (omega_2, xi_2))."""

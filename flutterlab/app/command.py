@@ -213,6 +213,7 @@ def run_flutter(args) -> int:
 
     workflow = app.workflow
     _check_use(args)
+    _check_out(args)
     inputs = _inputs(args)
     result = workflow.analyse(inputs, use=args.use, rho=args.rho, damping=args.damping, K=args.K,
                               progress=not args.quiet, cluster=args.cluster, workers=args.workers)
@@ -228,6 +229,13 @@ def _check_subdivisions(args):
     if args.subdivisions < 1:
         raise FlutterlabError(f"--subdivisions {args.subdivisions}: give a whole number >= 1 (sub-intervals of each "
                               "interval between deck nodes; 1 integrates the coherence at the nodes only)")
+
+
+def _check_out(args):
+    """``--out DIR`` checked before the analysis: an existing file there would be found only after it."""
+    out = getattr(args, "out", None)
+    if out and os.path.exists(out) and not os.path.isdir(out):
+        raise FlutterlabError(f"--out {out}: a file of that name exists; give a directory for the results")
 
 
 def _check_use(args):
@@ -251,6 +259,7 @@ def _design_thresholds(args) -> list:
 def run_buffeting(args) -> int:
     _check_subdivisions(args)
     _check_use(args)
+    _check_out(args)
     thresholds = _design_thresholds(args)
     workflow, buffeting = app.workflow, flutterlab.buffeting
     inputs = workflow.read_inputs(modes_file=args.modes, section_file=args.section, derivatives_file=args.derivatives,
@@ -279,6 +288,7 @@ def run_buffeting(args) -> int:
 def run_report(args) -> int:
     _check_subdivisions(args)
     _check_use(args)
+    _check_out(args)
     _design_thresholds(args)
     try:
         import ipykernel, jupytext, nbconvert, papermill  # noqa: F401, E401
