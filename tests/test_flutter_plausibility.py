@@ -78,6 +78,24 @@ def test_frequencies_in_hz_written_as_rad_s(tmp_path):
     assert any(f"omega = {lowest:.4g} rad/s" in m and "Hz written as rad/s" in m for m in messages), messages
 
 
+def test_an_air_density_in_grams_is_warned_once_and_blamed_for_the_mass_ratios(tmp_path):
+    """rho = 1225 (g/m^3) in a modes file: its reader warns, the analysis does not again (the same value),
+    and the mass and inertia ratios it makes implausible point at rho, not at the masses or B."""
+    path = _modes_file(tmp_path, lambda data: data.update(rho=1225.0))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        modes = Modes.from_json(path, FlutterDerivatives.from_csv(BB3))
+        multimode(modes)
+    messages = [str(w.message) for w in caught]
+    assert sum("air density rho = 1225 kg/m^3 is implausible" in m for m in messages) == 1, messages
+    ratios = [m for m in messages if "ratio" in m]
+    assert len(ratios) == 2 and all("check the air density" in m and "tonnes" not in m for m in ratios), ratios
+    with warnings.catch_warnings(record=True) as caught:  # a caller's rho is the caller's: warned
+        warnings.simplefilter("always")
+        multimode(Modes.from_json(FULL_BRIDGE_MODES, FlutterDerivatives.from_csv(BB3)), rho=1225.0)
+    assert sum("air density rho = 1225 kg/m^3" in str(w.message) for w in caught) == 1
+
+
 def test_the_analyses_warn_and_strict_refuses(tmp_path, capsys):
     def tonnes(data):
         for mode in data["modes"]:

@@ -10,13 +10,14 @@ same checks (:func:`select_modes`, :func:`air_density`, ...).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import _validate
 from ..defaults import AIR_DENSITY, DAMPING_RATIO
-from ..errors import AnalysisInputError, ExtrapolationError, ModelError, ModeSelectionError
+from ..errors import AnalysisInputError, ExtrapolationError, FlutterlabWarning, ModelError, ModeSelectionError
 from ..fem.assembly import assemble
 from ..fem.model import Model
 from . import plausibility
@@ -32,6 +33,13 @@ DEFAULT_RHO, DEFAULT_DAMPING = AIR_DENSITY, DAMPING_RATIO  # the names the solve
 def air_density(rho) -> float:
     """Finite and non-negative; a FlutterlabWarning outside 0.5-2 kg/m^3 (:func:`flutterlab._validate.air_density`)."""
     return _validate.air_density(rho)
+
+
+def _file_air_density(rho) -> float:
+    """:func:`air_density` of a value read from a modes file, whose reader warned already (once is enough)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FlutterlabWarning)
+        return _validate.air_density(rho)
 
 
 def modes_object(modes, solver: str = "multimode"):
@@ -280,7 +288,8 @@ def modal_run(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     """The arguments of :func:`.multimode.multimode`, every one checked once, as a :class:`ModalRun`."""
     modes = modes_object(modes, "multimode")
     context = analysis_context(modes, rho, damping)
-    rho = _from_source(air_density, context, "rho")
+    read_from_file = context["rho_source"] == str((getattr(modes, "metadata", None) or {}).get("file"))
+    rho = _from_source(_file_air_density if read_from_file else air_density, context, "rho")
     aero = aero_kind(aero)
     every = list(modes.labels)
     modes = select_modes(modes, use)

@@ -24,9 +24,11 @@ import warnings
 
 import numpy as np
 
+from .. import _validate
 from ..errors import FlutterlabWarning
 from ..modes.quadrature import station_weights
 
+_AIR = _validate.PLAUSIBLE_AIR_DENSITY
 #: Deck widths of bridges (m).
 PLAUSIBLE_WIDTH = (2.0, 100.0)
 #: m / (rho B^2) of bridge decks: about 5 to 100 for steel boxes and concrete decks alike.
@@ -82,4 +84,5 @@ def check_modes(modes, rho, where: str = "") -> None:
         if np.isfinite(value) and not lo <= value / scale <= hi:
             _warn(f"{prefix}{name} = {value / scale:.3g} (mode {mode + 1}, {labels[mode]}: {value:.4g} {unit}, "
                   f"rho = {rho:g} kg/m^3, B = {B:g} m) is implausible (bridge decks: {lo:g}-{hi:g}); check "
-                  "the units of the generalized masses (tonnes for kilograms?) and of B")
+                  + ("the air density, which is implausible itself" if not _AIR[0] <= rho <= _AIR[1] else
+                     "the units of the generalized masses (tonnes for kilograms?) and of B"))

@@ -19,8 +19,8 @@ SECTION_MODEL_KEYS = {"description", "notes", "units", "B", "rho", "damping_rati
 SECTION_DOF_KEYS = {"h", "p", "alpha"}
 
 
-def _read_json(path, reader):
-    where, data = _validate.read_json(path, reader, ModesDataError, "a modes file")
+def _read_json(path, reader, what="a modes file"):
+    where, data = _validate.read_json(path, reader, ModesDataError, what)
     if not isinstance(data, dict):
         raise ModesDataError(f"{where}: the top level must be a JSON object")
     return data, where
@@ -162,7 +162,7 @@ def read_deck_samples(path) -> tuple[str, dict]:
 
 def read_section_model(path) -> dict:
     """Keywords of ``Modes.section`` from a section-model file."""
-    data, where = _read_json(path, "Modes.section_from_json")
+    data, where = _read_json(path, "Modes.section_from_json", "a section-model file")
     _known(data, SECTION_MODEL_KEYS, where)
     _check_settings(data, where, len(data["omega"]) if isinstance(data.get("omega"), dict) else None)
     B = _json_positive(data, "B", where)
