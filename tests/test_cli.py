@@ -689,6 +689,8 @@ def test_check_says_what_a_model_without_mass_cannot_do(tmp_path, capsys):
     massless.write_text(json.dumps({**data, "sections": {"s1": {**section, "mass": 0, "mass_inertia": 0}}}))
     status, out, _ = run(["check", massless], capsys)
     assert status == 1 and f"{massless}: INVALID: none of its 48 DOFs has mass" in out
+    status, out, _ = run(["check", tmp_path / "missing.json"], capsys)
+    assert out.count("missing.json") == 1, out  # the file named once, at the head of its line
     status, out, _ = run(["check", no_inertia], capsys)
     assert status == 0 and "flutter --model: 8 of 48 DOFs have no mass (e.g. node 2 rx)" in out
     assert "the 8 lowest natural modes" in out

@@ -69,7 +69,7 @@ def test_every_mistake_names_the_file_and_the_key(tmp_path, data, words):
     with pytest.raises(WindDataError) as error:
         read_wind(path)
     message = str(error.value)
-    assert str(path) in message and "StaticCoefficients" not in message  # the file's words, not the class's
+    assert str(path) in message and "StaticCoefficients" not in message and "Turbulence:" not in message  # the file's words
     for word in words:
         assert word in message, message
 

@@ -315,7 +315,8 @@ def run_check(args) -> int:
         try:
             print("\n".join(app.check.check_file(name, missing=args.missing, extrapolate=args.extrapolate)))
         except (FlutterlabError, OSError, ValueError) as error:
-            print(f"{name}: INVALID: {_message(error)}")
+            message = _message(error)  # the file's name once, not again at the message's head
+            print(f"{name}: INVALID: {message[len(name) + 2:] if message.startswith(f'{name}: ') else message}")
             status = EXIT_BAD_INPUT
     return status
 

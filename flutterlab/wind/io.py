@@ -94,7 +94,7 @@ def read_wind(path) -> Wind:
     try:
         turbulence = Turbulence(**values, spectrum=spectrum)
     except WindDataError as error:
-        raise _rewhere(error, here) from None
+        raise _rewhere(error, here, "Turbulence") from None
 
     admittance = data.get("admittance", "unity")
     _validate.choice(admittance, ADMITTANCES, "admittance", WindDataError, where)
