@@ -84,6 +84,20 @@ def test_midspan_by_default_and_a_coefficient_table_replaces_the_wind_files(tmp_
     np.testing.assert_allclose(_printed(out_table, 36), _printed(out, 36), rtol=1e-3)
 
 
+def test_kaimal_spectra_print_the_constants_used(tmp_path, capsys):
+    """A wind file without Au, Aw takes the defaults (flutterlab.wind.Turbulence): the output says which."""
+    from flutterlab.wind import Turbulence
+
+    data = json.loads(WIND_11C.read_text())
+    data["turbulence"]["spectrum"] = "kaimal"
+    path = tmp_path / "kaimal.json"
+    path.write_text(json.dumps(data))
+    status, out, err = run(["buffeting", "--section", SECTION_MODEL, "--derivatives", STOREBAELT, "--wind", path,
+                            "-U", 15], capsys)
+    defaults = Turbulence(Iu=0.1, Iw=0.05, Lux=50.0, Lwx=50.0, spectrum="kaimal")
+    assert status == 0 and f"kaimal spectra (Au = {defaults.Au:g}, Aw = {defaults.Aw:g})" in out, err
+
+
 def test_subdivisions_choose_how_the_coherence_is_integrated(capsys):
     # 1: the coherence at the nodes only, as wawi and the benchmark's plain loop sample it
     status, out, err = run(["buffeting", "--modes", FULL_BRIDGE_MODES, "--derivatives", BB3, "--wind", WIND_2A,

@@ -612,8 +612,9 @@ def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
     report shows it as a table), the convergence."""
     t = wind.turbulence
     c = wind.coefficients
+    constants = f" (Au = {t.Au:g}, Aw = {t.Aw:g})" if t.spectrum == "kaimal" else ""
     lines = [f"wind {wind.path}: Iu = {t.Iu:g}, Iw = {t.Iw:g}, Lux = {t.Lux:g} m, Lwx = {t.Lwx:g} m, {t.spectrum} "
-             f"spectra, admittance {result.inputs['admittance']}" + (
+             f"spectra{constants}, admittance {result.inputs['admittance']}" + (
                  (f", coherence on {result.inputs['subdivisions']} sub-intervals between deck nodes"
                   if result.inputs["subdivisions"] > 1 else ", coherence at the deck nodes only")
                  if len(result.nodes) > 1 and "subdivisions" in result.inputs else ""),
