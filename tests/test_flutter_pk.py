@@ -288,6 +288,18 @@ def test_full_bridge_matches_the_benchmark_step_2a():
 
 # ------------------------------------------------------------------ onset: p-k against the K sweep
 
+def test_in_wind_takes_the_files_rho_and_damping_as_multimode_does():
+    """section_model.json carries rho = 1.22 and damping 0.003: by default the p-k uses them, as the K sweep
+    does, and says so (it used 1.25 and 0 and found 70.59 m/s against the sweep's 72.19)."""
+    from shipped import SECTION_MODEL, STOREBAELT
+
+    section = Modes.section_from_json(SECTION_MODEL, FlutterDerivatives.from_csv(STOREBAELT))
+    table = in_wind(section, np.arange(60.0, 76.0, 1.0))
+    assert table.attrs["inputs"]["rho"] == 1.22 and table.attrs["inputs"]["damping"] == 0.003
+    assert str(SECTION_MODEL) in table.attrs["inputs"]["rho_source"]
+    assert table.attrs["critical"].U == pytest.approx(multimode(section).critical.U, rel=1e-6)
+
+
 def _onsets_agree(modes, speeds, **options):
     table = in_wind(modes, speeds, **options)
     sweep = multimode(modes, **options).critical

@@ -61,7 +61,6 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from ..cluster import Pool, dask_client
-from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
 from . import inputs
 from .analysis import ZERO_DAMPING_RATIO
@@ -756,11 +755,12 @@ def _followed(modes, follow):
     return sorted(set(index))
 
 
-def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consistent", follow=None,
+def in_wind(modes, U, use=None, rho=None, damping=None, aero="consistent", follow=None,
             tol=PK_TOLERANCE, max_iter=PK_ITERATIONS, client=None, n_workers=None) -> pd.DataFrame:
     """In-wind frequencies and damping of every branch at the wind speeds ``U``: the p-k method.
 
-    ``modes``, ``use``, ``rho``, ``damping`` and ``aero`` as for :func:`multimode`; ``follow`` the
+    ``modes``, ``use``, ``rho``, ``damping`` and ``aero`` as for :func:`multimode` (None: the values the
+    modes carry, from their file, else the defaults; ``.attrs["inputs"]`` says which); ``follow`` the
     modes (labels or indices among those used) whose branches to follow, default all (every mode
     stays in the equations; each followed branch costs one eigen-solve per iteration).  ``U`` is
     sorted and its duplicates dropped: the branches are continued in increasing U, so the speeds
@@ -798,7 +798,9 @@ def in_wind(modes, U, use=None, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="co
     modes, omega, xi = run.modes, run.omega, run.xi
     pk = _PKProblem(ModalProblem.of(run), run.terms)
     branches = _Branches(omega, xi, np.eye(len(omega)), _followed(modes, follow))
-    return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k", client, n_workers)
+    table = _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k", client, n_workers)
+    table.attrs["inputs"] = dict(run.record)
+    return table
 
 
 def _run(pk, speeds, branches, mode_labels, tol, max_iter, method, client=None, n_workers=None):
