@@ -21,11 +21,13 @@ derivative tables or structures) the same way.
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
+from . import _validate
 from .derivatives import FlutterDerivatives
 from .derivatives import table as _derivative_table
 from .cluster import dask_client
@@ -95,6 +97,13 @@ def point_std(derivatives, std=None, cov=None) -> dict:
     """
     if derivatives.is_analytic:
         raise AnalysisInputError("point_std: an analytic set has no measured points to scatter")
+    if std is not None:
+        std = checked_std(std, derivatives, "point_std")
+    if isinstance(cov, dict):
+        _known_names(cov, "point_std: cov")
+        cov = {name: _coefficient_of_variation(c, f"point_std: cov[{name!r}]") for name, c in cov.items()}
+    elif cov is not None:
+        cov = _coefficient_of_variation(cov, "point_std: cov")
     out = {}
     for name in DERIVATIVE_NAMES:
         _, values = derivatives.measured(name)
@@ -102,28 +111,83 @@ def point_std(derivatives, std=None, cov=None) -> dict:
             continue
         c = cov.get(name) if isinstance(cov, dict) else cov
         if std is not None and name in std:
-            s = np.asarray(std[name], dtype=float)
-            if s.shape != values.shape:
-                raise AnalysisInputError(f"point_std: {name} has {values.size} measured points, {s.size} std given")
-            out[name] = s
+            out[name] = std[name]
         elif c is not None:
-            if not (np.isfinite(c) and c >= 0):
-                raise AnalysisInputError(f"point_std: coefficient of variation of {name} must be >= 0, got {c!r}")
-            out[name] = float(c) * np.abs(values)
-    if std is not None:
-        unknown = sorted(set(std) - set(out))
-        if unknown:
-            raise AnalysisInputError(f"point_std: standard deviations for {unknown}, which have no measured points")
+            out[name] = c * np.abs(values)
+    if isinstance(cov, dict):
+        unmeasured = sorted(set(cov) - set(out))
+        if unmeasured:
+            raise AnalysisInputError(f"point_std: coefficients of variation for {unmeasured}, which have no measured "
+                                     "points")
+    return out
+
+
+#: A coefficient of variation above this is almost surely a percentage (5 meaning 5 %).
+MAX_COV = 1.0
+
+
+def _coefficient_of_variation(value, where) -> float:
+    ratio, marked = _validate.percentage(value, where)
+    if not (np.isfinite(ratio) and ratio >= 0):
+        raise AnalysisInputError(f"{where} = {_validate.show(value)}: a coefficient of variation is >= 0")
+    if ratio > MAX_COV and not marked:
+        raise AnalysisInputError(f"{where} = {ratio:g} is not a plausible coefficient of variation (above "
+                                 f"{MAX_COV:g}): for {ratio:g} %, give {ratio / 100:g}; to use {ratio:g} as such, "
+                                 f"write '{ratio * 100:g}%'")
+    return ratio
+
+
+def _known_names(named, where) -> None:
+    if not isinstance(named, dict):
+        raise AnalysisInputError(f"{where} must be a dict {{derivative name: ...}} (point_std(derivatives, cov=0.05) "
+                                 f"makes one of standard deviations), got {type(named).__name__}")
+    for name in named:
+        if name not in DERIVATIVE_NAMES:
+            raise AnalysisInputError(f"{where}: unknown derivative {name!r}{_validate.nearest(name, DERIVATIVE_NAMES)}; "
+                                     f"the names are {', '.join(DERIVATIVE_NAMES)}")
+
+
+def checked_std(std, derivatives=None, where="std") -> dict:
+    """``{name: array}`` of standard deviations, checked: derivative names, finite values >= 0, and (with
+    ``derivatives``) one per measured point of that derivative."""
+    _known_names(std, where)
+    out = {}
+    for name, values in std.items():
+        s = _validate.numbers_array(values, f"{name}", where, AnalysisInputError)
+        if s.ndim != 1 or (s < 0).any():
+            raise AnalysisInputError(f"{where}: {name} must be one standard deviation >= 0 per measured point, "
+                                     f"got {_validate.show(values)}")
+        if derivatives is not None:
+            n = derivatives.measured(name)[1].size
+            if not n:
+                raise AnalysisInputError(f"{where}: standard deviations for {name}, which has no measured points")
+            if s.size != n:
+                raise AnalysisInputError(f"{where}: {name} has {n} measured points, {s.size} standard deviations given")
+        out[name] = s
     return out
 
 
 def first_order_std(table, std) -> float:
     """``std(U_f)`` to first order from a :func:`~flutterlab.sensitivity.sensitivity` table's points."""
+    std = checked_std(std, where="first_order_std")
+    if not isinstance(table, pd.DataFrame) or not {"kind", "deck", "name", "dU_dp"} <= set(table.columns):
+        raise AnalysisInputError("first_order_std: give the table of flutterlab.sensitivity.sensitivity(result)")
     points = table[table["kind"] == "point"]
-    total = 0.0
+    if not len(points):
+        raise AnalysisInputError("first_order_std: the sensitivity table has no point rows: compute it with "
+                                 "kinds=('point',) (the default)")
+    total, used = 0.0, set()
     for (deck, name), rows in points.groupby(["deck", "name"], sort=False):
         if name in std:
-            total += float(np.sum((rows["dU_dp"].to_numpy() * np.asarray(std[name])) ** 2))
+            if len(rows) != std[name].size:
+                raise AnalysisInputError(f"first_order_std: {name} has {len(rows)} points in the table, "
+                                         f"{std[name].size} standard deviations given")
+            total += float(np.sum((rows["dU_dp"].to_numpy() * std[name]) ** 2))
+            used.add(name)
+    missing = sorted(set(std) - used)
+    if missing:
+        raise AnalysisInputError(f"first_order_std: standard deviations for {missing}, which have no points in the "
+                                 "sensitivity table")
     return float(np.sqrt(total))
 
 
@@ -139,6 +203,10 @@ def perturbed(derivatives, std, rng):
 
     The normal draws are taken in DERIVATIVE_NAMES order, point by point, from ``rng``.
     """
+    if not isinstance(rng, np.random.Generator):
+        raise AnalysisInputError(f"perturbed: rng must be a numpy.random.Generator (numpy.random.default_rng(seed)), "
+                                 f"got {type(rng).__name__}")
+    std = checked_std(std, derivatives, "perturbed")
     values = {}
     for name in DERIVATIVE_NAMES:
         if name in std:
@@ -163,16 +231,28 @@ class FlutterAnalysis:
     options: dict = field(default_factory=dict)
 
     def __init__(self, structure, **options):
+        _solver_options(structure, options)
         object.__setattr__(self, "structure", structure)
         object.__setattr__(self, "options", dict(options))
 
     def __call__(self, derivatives=None, **changes):
+        _solver_options(self.structure, changes)
         structure = self.structure
         if derivatives is not None:
             structure = structure.with_derivatives(derivatives)
         if isinstance(structure, Model):  # one sample's sweep draws no bar under the study's own
             return direct(structure, **{"progress": False, **self.options, **changes})
         return multimode(structure, **{**self.options, **changes})
+
+
+def _solver_options(structure, options) -> None:
+    """Refuse an option the structure's solver (:func:`direct` for a Model, else :func:`multimode`) lacks."""
+    solver = direct if isinstance(structure, Model) else multimode
+    known = [name for name in inspect.signature(solver).parameters if name not in ("model", "modes")]
+    for name in options:
+        if name not in known:
+            raise AnalysisInputError(f"FlutterAnalysis: {solver.__name__} has no option {name!r}"
+                                     f"{_validate.nearest(name, known)}; its options are {', '.join(known)}")
 
 
 def onset_summary(result) -> dict:
@@ -351,6 +431,15 @@ def monte_carlo(analysis, derivatives, std, n, seed=0, client=None, progress=Tru
     """
     if not (isinstance(n, (int, np.integer)) and n >= 1):
         raise AnalysisInputError(f"monte_carlo: n must be a positive integer, got {n!r}")
+    if not isinstance(analysis, FlutterAnalysis):
+        raise AnalysisInputError(f"monte_carlo: analysis must be a FlutterAnalysis(structure, **options), got "
+                                 f"{type(analysis).__name__}")
+    if not isinstance(derivatives, FlutterDerivatives) or derivatives.is_analytic:
+        raise AnalysisInputError("monte_carlo: derivatives must be a measured FlutterDerivatives table")
+    std = checked_std(std, derivatives, "monte_carlo: std")
+    if not (_validate.is_integer(seed) and seed >= 0) and not isinstance(seed, np.random.SeedSequence):
+        raise AnalysisInputError(f"monte_carlo: seed must be an integer >= 0 or a numpy SeedSequence, got "
+                                 f"{_validate.show(seed)}")
     nominal = analysis(derivatives)
     if nominal.critical is None:
         raise AnalysisInputError(f"monte_carlo: the nominal analysis finds no flutter ({nominal.message})")

@@ -490,7 +490,7 @@ API = [
     # damping=None is valid since issue 11: the modes' own damping_ratio, else 0 (tests/test_flutter_multimode.py)
     Case("damping a dict", lambda tmp: multimode(section(), damping={}), AnalysisInputError, ("damping", "dict")),
     Case("damping negative for one mode", lambda tmp: multimode(section(), damping=[0.01, -0.01, 0.01]),
-         AnalysisInputError, ("damping[1] (mode 1)", "cannot be negative")),
+         AnalysisInputError, ("damping[1] (L-1, mode 2)", "cannot be negative")),
     Case("damping one too many", lambda tmp: multimode(section(), damping=[0.01] * 4), AnalysisInputError,
          ("4 ratios for 3 selected modes",)),
     Case("direct damping 3", lambda tmp: direct(small_model(FlutterDerivatives.theodorsen()), damping=3),
@@ -554,7 +554,76 @@ API = [
         ("omega[0] must be a number",)),
     Case("selberg rho text", lambda tmp: classical.selberg(31.0, 2e4, 2e6, 0.6, 1.7, rho="1.25"),
          AnalysisInputError, ("rho must be a number",)),
+    # the uncertainty studies (an audit of the Python API: each ran, or raised a TypeError, before)
+    Case("point_std cov 5 meaning 5 %", lambda tmp: _uq().point_std(_table(), cov=5), AnalysisInputError,
+         ("cov = 5 is not a plausible coefficient of variation", "for 5 %, give 0.05")),
+    Case("point_std cov of an unknown derivative", lambda tmp: _uq().point_std(_table(), cov={"H11": 0.05}),
+         AnalysisInputError, ("unknown derivative 'H11'", "did you mean 'H1'")),
+    Case("first_order_std of an unknown derivative", lambda tmp: _uq().first_order_std(_points(), {"H9": [0.1]}),
+         AnalysisInputError, ("unknown derivative 'H9'",)),
+    Case("first_order_std without point rows", lambda tmp: _uq().first_order_std(
+        _points()[lambda t: t["kind"] != "point"], _uq().point_std(_table(), cov=0.05)), AnalysisInputError,
+         ("no point rows",)),
+    Case("first_order_std a negative std", lambda tmp: _uq().first_order_std(_points(), {"H1": [-0.1] * 7}),
+         AnalysisInputError, ("H1 must be one standard deviation >= 0",)),
+    Case("perturbed with a seed for the generator", lambda tmp: _uq().perturbed(
+        _table(), _uq().point_std(_table(), cov=0.05), 0), AnalysisInputError, ("rng must be a numpy.random.Generator",)),
+    Case("monte_carlo std a number", lambda tmp: _uq().monte_carlo(
+        _uq().FlutterAnalysis(section()), _table(), 0.05, 2), AnalysisInputError, ("std must be a dict", "point_std")),
+    Case("FlutterAnalysis option misspelt", lambda tmp: _uq().FlutterAnalysis(section(), dampng=0.01),
+         AnalysisInputError, ("multimode has no option 'dampng'", "did you mean 'damping'")),
+    Case("in_wind speeds as text", lambda tmp: in_wind(section(), ["50"]), AnalysisInputError,
+         ("U[0] must be a number", "text '50'")),
+    Case("in_wind speeds 2-D", lambda tmp: in_wind(section(), [[40.0, 50.0]]), AnalysisInputError, ("1-D",)),
+    Case("in_wind tol negative", lambda tmp: in_wind(section(), [40.0], tol=-1), AnalysisInputError,
+         ("tol = -1 must lie between 0 and 1",)),
+    Case("in_wind max_iter 2.5", lambda tmp: in_wind(section(), [40.0], max_iter=2.5), AnalysisInputError,
+         ("max_iter must be a positive integer",)),
+    Case("scaled a list", lambda tmp: _table().scaled([1.0] * 18), DerivativeDataError,
+         ("scaled: give {derivative name: factor}",)),
+    Case("scaled by text", lambda tmp: _table().scaled({"H1": "2"}), DerivativeDataError, ("factor of H1",)),
+    Case("with_values a NaN", lambda tmp: _table().with_values({"H1": [1.0, np.nan] + [1.0] * 5}), DerivativeDataError,
+         ("H1[1] is not finite",)),
+    Case("sensitivity of a string", lambda tmp: _sensitivity()("x"), AnalysisInputError, ("give the FlutterResult",)),
+    Case("design_summary n_speeds 1", lambda tmp: _design()(section_with_wind(), 50.0, n_speeds=1), AnalysisInputError,
+         ("n_speeds must be an integer >= 2",)),
+    Case("design_summary beyond 0.5", lambda tmp: _design()(section_with_wind(), 50.0, beyond=0.5),
+         AnalysisInputError, ("beyond = 0.5 must be >= 1",)),
 ]
+
+
+def _uq():
+    import flutterlab.uncertainty as uncertainty
+    return uncertainty
+
+
+def _table():
+    return FlutterDerivatives.from_csv(STOREBAELT)
+
+
+@lru_cache(maxsize=1)
+def _points():
+    from flutterlab.sensitivity import sensitivity
+    return sensitivity(multimode(section()), kinds=("point", "scale"))
+
+
+def _sensitivity():
+    from flutterlab.sensitivity import sensitivity
+    return sensitivity
+
+
+def _design():
+    from flutterlab.buffeting import design_summary
+    return design_summary
+
+
+def section_with_wind():
+    return section()
+
+
+def in_wind(*args, **kwargs):
+    from flutterlab.flutter import in_wind as solver
+    return solver(*args, **kwargs)
 
 
 @pytest.mark.parametrize("case", API, ids=lambda c: c.id)

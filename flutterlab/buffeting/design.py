@@ -126,6 +126,12 @@ def design_summary(modes, U_ref, factor=1.0, thresholds=THRESHOLDS, use=None, rh
     docstring states the speeds searched and the accuracy of the crossings.
     """
     U_ref, factor, levels = design_settings(U_ref, factor, thresholds)
+    if not (_validate.is_integer(n_speeds) and n_speeds >= 2):
+        raise AnalysisInputError(f"design_summary: n_speeds must be an integer >= 2, got {_validate.show(n_speeds)}")
+    beyond = _validate.number(beyond, "beyond", "design_summary", AnalysisInputError)
+    if beyond < 1:
+        raise AnalysisInputError(f"design_summary: beyond = {beyond:g} must be >= 1 (the p-k runs to beyond times "
+                                 "the larger of U_f and factor U_ref)")
     run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)
     sweep = multimode(run.modes, rho=run.rho, damping=run.xi, aero=run.aero)
     U_top = sweep.critical.U if sweep.critical is not None else sweep.U_searched[1]

@@ -416,7 +416,7 @@ class FlutterDerivatives:
         if not hasattr(other, "evaluate"):
             raise DerivativeDataError(f"extended_by needs a set of derivatives (with evaluate), got "
                                       f"{type(other).__name__}")
-        columns = list(self._series) if columns is None else list(columns)
+        columns = list(self._series) if columns is None else [columns] if isinstance(columns, str) else list(columns)
         for name in columns:
             self.measured(name)  # checks the name
             if name not in self._series:
@@ -540,15 +540,17 @@ class FlutterDerivatives:
         re-interpolated; the derivatives not named keep theirs."""
         if self.is_analytic:
             raise DerivativeDataError(f"{self.name}: an analytic set has no measured values to replace")
+        if not isinstance(values, dict):
+            raise DerivativeDataError(f"with_values: give {{derivative name: values}}, got {type(values).__name__}")
         series = dict(self._series)
         for name, new in values.items():
             old = series.get(name)
             if old is None:
                 raise DerivativeDataError(f"{self.name}: '{name}' has no measured points to replace")
-            new = np.asarray(new, dtype=float)
-            if new.shape != old.values.shape or not np.all(np.isfinite(new)):
+            new = _validate.numbers_array(new, name, f"{self.name}: with_values", DerivativeDataError)
+            if new.shape != old.values.shape:
                 raise DerivativeDataError(
-                    f"{self.name}: {name} needs {old.values.size} finite values, got shape {new.shape}")
+                    f"{self.name}: {name} needs {old.values.size} values (one per measured point), got shape {new.shape}")
             series[name] = _derivative_table.Series(name, old.ured, new)
         result = type(self)(series=series, absent=self.absent, extrapolate=self.extrapolate, name=self.name)
         result._extension = self._extension
@@ -557,7 +559,10 @@ class FlutterDerivatives:
     def scaled(self, factors):
         """The derivatives with curves multiplied: ``{name: factor}`` (``FD_i -> s_i FD_i``); a factor
         0 drops a derivative (e.g. the ten an 8-derivative analysis neglects)."""
-        factors = {str(k): float(v) for k, v in dict(factors).items()}
+        if not isinstance(factors, dict):
+            raise DerivativeDataError(f"scaled: give {{derivative name: factor}}, got {type(factors).__name__}")
+        factors = {str(k): _validate.number(v, f"factor of {k}", "scaled", DerivativeDataError)
+                   for k, v in factors.items()}
         unknown = sorted(set(factors) - set(_INDEX))
         if unknown:
             raise DerivativeDataError(f"scaled: unknown derivatives {unknown}; use {', '.join(DERIVATIVE_NAMES)}")

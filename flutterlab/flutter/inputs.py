@@ -79,8 +79,9 @@ def aero_kind(aero) -> str:
     return _validate.choice(aero, AERO_KINDS, "aero", AnalysisInputError)
 
 
-def damping_ratios(damping, n_modes: int) -> np.ndarray:
-    """One modal damping ratio for all modes, or one per selected mode.
+def damping_ratios(damping, n_modes: int, names=None) -> np.ndarray:
+    """One modal damping ratio for all modes, or one per selected mode (``names``: how errors name each,
+    e.g. "T-S-1, mode 9").
 
     A ratio is a number or a percentage written as text (``"3%"``).  One ratio for all modes is
     refused above 0.2 (almost surely a percentage: ``damping=3`` meaning 3 %); per mode, only when
@@ -96,12 +97,13 @@ def damping_ratios(damping, n_modes: int) -> np.ndarray:
         raise AnalysisInputError(
             f"damping has {len(values)} ratios for {n_modes} selected modes; give one ratio or one per mode"
         )
-    parsed = [_validate.percentage(value, f"damping[{k}] (mode {k})") for k, value in enumerate(values)]
+    where = [f"damping[{k}]" + (f" ({names[k]})" if names is not None else "") for k in range(len(values))]
+    parsed = [_validate.percentage(value, where[k]) for k, value in enumerate(values)]
     xi = np.array([ratio for ratio, _ in parsed])
     negative = np.flatnonzero(xi < 0)
     if negative.size:
         k = int(negative[0])
-        raise AnalysisInputError(f"damping[{k}] (mode {k}) = {xi[k]:g}: a damping ratio cannot be negative")
+        raise AnalysisInputError(f"{where[k]} = {xi[k]:g}: a damping ratio cannot be negative")
     if xi.size and np.all(xi > _validate.MAX_DAMPING_RATIO) and not any(marked for _, marked in parsed):
         raise AnalysisInputError(
             f"damping: every ratio is above {_validate.MAX_DAMPING_RATIO:g} (smallest {xi.min():g}), almost "
@@ -295,7 +297,8 @@ def modal_run(modes, use=None, rho=None, damping=None, K=None, aero="consistent"
     modes = select_modes(modes, use)
     numbers = np.array([every.index(label) + 1 for label in modes.labels])
     plausibility.check_modes(modes, rho, "multimode")
-    xi = _from_source(damping_ratios, context, "damping", len(modes.omega))
+    xi = _from_source(damping_ratios, context, "damping", len(modes.omega),
+                      [f"{label}, mode {number}" for label, number in zip(modes.labels, numbers)])
     terms = aero_terms_present(modes.aero_terms(aero), "the modes' structure")
     B_ref = float(modes.B_ref)
     grid, refine_grid = frequency_grid(K, terms, B_ref)

@@ -60,6 +60,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from .. import _validate
 from ..cluster import Pool, dask_client
 from ..errors import AnalysisInputError
 from . import inputs
@@ -400,10 +401,10 @@ def _bracketed(pk, U, ref_vec, ref_lam, predicted, tol, omega_lo, omega_hi, U_re
 
 
 def as_speeds(U) -> np.ndarray:
-    try:
-        speeds = np.asarray(U, dtype=float).ravel()
-    except (TypeError, ValueError):
-        raise AnalysisInputError(f"U must be an array of wind speeds in m/s, got {U!r}") from None
+    if _validate.ndim(U) > 1:
+        raise AnalysisInputError(f"U must be a 1-D array of wind speeds in m/s, got shape {_validate.shape(U)}")
+    speeds = _validate.numbers_array(np.atleast_1d(U) if not isinstance(U, (list, tuple)) else list(U), "U",
+                                     "wind speeds", AnalysisInputError).ravel()
     if speeds.size == 0:
         raise AnalysisInputError("U is empty: give at least one wind speed")
     bad = np.flatnonzero(~np.isfinite(speeds) | (speeds <= 0))
@@ -413,6 +414,15 @@ def as_speeds(U) -> np.ndarray:
             f"U[{int(bad[0])}] = {speeds[bad[0]]!r}"
         )
     return np.unique(speeds)
+
+
+def iteration_settings(tol, max_iter, where) -> None:
+    """The p-k iteration's ``tol`` (a positive relative frequency change) and ``max_iter`` (a positive integer)."""
+    tol = _validate.number(tol, "tol", where, AnalysisInputError)
+    if not 0 < tol < 1:
+        raise AnalysisInputError(f"{where}: tol = {tol:g} must lie between 0 and 1 (a relative change of frequency)")
+    if not (_validate.is_integer(max_iter) and max_iter >= 1):
+        raise AnalysisInputError(f"{where}: max_iter must be a positive integer, got {_validate.show(max_iter)}")
 
 
 class _Branches:
@@ -795,6 +805,7 @@ def in_wind(modes, U, use=None, rho=None, damping=None, aero="consistent", follo
     """
     run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)  # checked as multimode's
     speeds = as_speeds(U)
+    iteration_settings(tol, max_iter, "in_wind")
     modes, omega, xi = run.modes, run.omega, run.xi
     pk = _PKProblem(ModalProblem.of(run), run.terms)
     branches = _Branches(omega, xi, np.eye(len(omega)), _followed(modes, follow))

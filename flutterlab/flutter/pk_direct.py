@@ -30,7 +30,8 @@ from ..errors import AnalysisInputError
 from ..fem.modal import modal
 from . import inputs
 from .direct import rayleigh_coefficients
-from .pk import LOST, NOT_CONVERGED, OUTSIDE, OVERDAMPED, PK_TOLERANCE, as_speeds, _Branches, _MeasuredRange, _run
+from .pk import (LOST, NOT_CONVERGED, OUTSIDE, OVERDAMPED, PK_TOLERANCE, as_speeds, iteration_settings, _Branches,
+                 _MeasuredRange, _run)
 
 #: Newton steps allowed per root and wind speed (each one sparse LU).
 DIRECT_ITERATIONS = 100
@@ -149,6 +150,7 @@ def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consi
     rho = inputs.air_density(rho)
     aero = inputs.aero_kind(aero)
     speeds = as_speeds(U)
+    iteration_settings(tol, max_iter, "in_wind_direct")
     if not (isinstance(n_branches, (int, np.integer)) and n_branches >= 1):
         raise AnalysisInputError(f"in_wind_direct: n_branches must be a positive integer, got {n_branches!r}")
     # connected first: a scheduler that does not answer is found before the assembly and the modes

@@ -179,7 +179,10 @@ def sensitivity(result, kinds=PARAMETER_KINDS) -> pd.DataFrame:
     omega, mass and damping exist for multi-mode results only; points for measured sets.  The table's
     ``attrs`` hold ``U``, ``omega``, ``K`` and ``residual`` (``|y^H T| / |T|`` of the left vector).
     """
-    kinds = tuple(kinds)
+    if not hasattr(result, "critical") or not hasattr(result, "problem"):
+        raise AnalysisInputError(f"sensitivity: give the FlutterResult of multimode or direct, got "
+                                 f"{type(result).__name__}")
+    kinds = (kinds,) if isinstance(kinds, str) else tuple(kinds)
     unknown = sorted(set(kinds) - set(PARAMETER_KINDS))
     if unknown:
         raise AnalysisInputError(f"sensitivity: unknown parameter kinds {unknown}; use some of {PARAMETER_KINDS}")
