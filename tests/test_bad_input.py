@@ -572,6 +572,8 @@ API = [
         _uq().FlutterAnalysis(section()), _table(), 0.05, 2), AnalysisInputError, ("std must be a dict", "point_std")),
     Case("FlutterAnalysis option misspelt", lambda tmp: _uq().FlutterAnalysis(section(), dampng=0.01),
          AnalysisInputError, ("multimode has no option 'dampng'", "did you mean 'damping'")),
+    Case("in_wind of a path", lambda tmp: in_wind(str(SECTION_MODEL), [40.0]), AnalysisInputError,
+         ("in_wind needs a flutterlab Modes object", "Modes.from_json")),
     Case("in_wind speeds as text", lambda tmp: in_wind(section(), ["50"]), AnalysisInputError,
          ("U[0] must be a number", "text '50'")),
     Case("in_wind speeds 2-D", lambda tmp: in_wind(section(), [[40.0, 50.0]]), AnalysisInputError, ("1-D",)),

@@ -286,9 +286,10 @@ class ModalRun:
         return np.asarray(self.modes.omega, dtype=float)
 
 
-def modal_run(modes, use=None, rho=None, damping=None, K=None, aero="consistent") -> ModalRun:
-    """The arguments of :func:`.multimode.multimode`, every one checked once, as a :class:`ModalRun`."""
-    modes = modes_object(modes, "multimode")
+def modal_run(modes, use=None, rho=None, damping=None, K=None, aero="consistent", solver="multimode") -> ModalRun:
+    """The arguments of :func:`.multimode.multimode` (or of ``solver``, which takes the same), every one
+    checked once, as a :class:`ModalRun`."""
+    modes = modes_object(modes, solver)
     context = analysis_context(modes, rho, damping)
     read_from_file = context["rho_source"] == str((getattr(modes, "metadata", None) or {}).get("file"))
     rho = _from_source(_file_air_density if read_from_file else air_density, context, "rho")

@@ -803,7 +803,7 @@ def in_wind(modes, U, use=None, rho=None, damping=None, aero="consistent", follo
     speed are solved as one batch (bitwise the same for ``in_wind_direct``'s Newton per branch; for
     the modal problem batched products may round differently, to about 1e-15).
     """
-    run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero)  # checked as multimode's
+    run = inputs.modal_run(modes, use=use, rho=rho, damping=damping, aero=aero, solver="in_wind")
     speeds = as_speeds(U)
     iteration_settings(tol, max_iter, "in_wind")
     modes, omega, xi = run.modes, run.omega, run.xi
