@@ -315,7 +315,10 @@ class Assembly:
         scale = np.abs(diagonal).max() if diagonal.size else 0.0
         empty = np.flatnonzero(diagonal <= 1e-14 * scale) if scale > 0 else np.arange(self.n)
         if empty.size:
-            self._raise_mechanism(empty, "have no stiffness")
+            largest = float(np.abs(diagonal[empty]).max()) if scale > 0 else 0.0
+            self._raise_mechanism(empty, "have no stiffness" if largest == 0 else
+                                  f"have almost no stiffness (at most {largest / scale:.1e} of the stiffest DOF's, "
+                                  "below round-off: check the properties of the sections there, e.g. J for rx)")
         d = 1.0 / np.sqrt(diagonal)
         S = sp.diags(d) @ self.K @ sp.diags(d) + _REGULARIZATION * sp.identity(self.n)
         try:
