@@ -271,6 +271,24 @@ def damping_ratio(value, where: str = "damping") -> float:
     return ratio
 
 
+def per_mode_damping_ratios(values, where) -> np.ndarray:
+    """One damping ratio per mode (``where``: how the errors name each): each a number or a percentage
+    string, none negative; refused above MAX_DAMPING_RATIO only when every one is (almost surely
+    percentages), since a Rayleigh fit legitimately overdamps the highest modes."""
+    parsed = [percentage(value, where[k]) for k, value in enumerate(values)]
+    xi = np.array([ratio for ratio, _ in parsed])
+    negative = np.flatnonzero(xi < 0)
+    if negative.size:
+        k = int(negative[0])
+        raise AnalysisInputError(f"{where[k]} = {xi[k]:g}: a damping ratio cannot be negative")
+    if xi.size and np.all(xi > MAX_DAMPING_RATIO) and not any(marked for _, marked in parsed):
+        raise AnalysisInputError(
+            f"damping: every ratio is above {MAX_DAMPING_RATIO:g} (smallest {xi.min():g}), almost "
+            f"surely percentages; give ratios (0.003 for 0.3 %), or mark real ones as percentages ('50%')"
+        )
+    return xi
+
+
 def percentage(value, where: str) -> tuple[float, bool]:
     """``(ratio, marked)``: ``"3%"`` gives (0.03, True), a number (value, False)."""
     if isinstance(value, str):

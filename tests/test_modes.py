@@ -456,10 +456,17 @@ def test_a_modes_file_may_give_one_damping_ratio_per_mode(iabse_raw, tmp_path):
     assert given.U == passed.U and given.mode == passed.mode
     for bad, message in ((ratios[:11], "damping_ratio has 11 values, one per mode needs 12"),
                          (ratios[:5] + ["x"] + ratios[6:], r"damping_ratio\[5\] must be a finite number, got text 'x'"),
-                         (ratios[:5] + [0.5] + ratios[6:], r"damping_ratio\[5\] = 0.5 is not a plausible damping ratio")):
+                         (ratios[:5] + [-0.01] + ratios[6:], r"damping_ratio\[5\] = -0.01: a damping ratio cannot be negative"),
+                         ([0.3] * 12, r"every ratio is above 0.2 .*almost surely percentages")):
         path.write_text(json.dumps(dict(iabse_raw, damping_ratio=bad)))
         with pytest.raises(ModesDataError, match=message):
             Modes.from_json(path)
+    # one large ratio among them is the analysis' rule too (a Rayleigh fit overdamps the highest modes):
+    # the file reads, and multimode takes it, as it takes the same list passed as damping
+    high = ratios[:11] + [0.5]
+    path.write_text(json.dumps(dict(iabse_raw, damping_ratio=high)))
+    assert Modes.from_json(path).damping_ratio == high
+    multimode(Modes.from_json(_data_file("full_bridge_modes.json"), fd), damping=high)
 
 
 def test_iabse_generalized_masses_belong_to_the_shapes(iabse_raw):

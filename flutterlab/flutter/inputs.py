@@ -98,18 +98,7 @@ def damping_ratios(damping, n_modes: int, names=None) -> np.ndarray:
             f"damping has {len(values)} ratios for {n_modes} selected modes; give one ratio or one per mode"
         )
     where = [f"damping[{k}]" + (f" ({names[k]})" if names is not None else "") for k in range(len(values))]
-    parsed = [_validate.percentage(value, where[k]) for k, value in enumerate(values)]
-    xi = np.array([ratio for ratio, _ in parsed])
-    negative = np.flatnonzero(xi < 0)
-    if negative.size:
-        k = int(negative[0])
-        raise AnalysisInputError(f"{where[k]} = {xi[k]:g}: a damping ratio cannot be negative")
-    if xi.size and np.all(xi > _validate.MAX_DAMPING_RATIO) and not any(marked for _, marked in parsed):
-        raise AnalysisInputError(
-            f"damping: every ratio is above {_validate.MAX_DAMPING_RATIO:g} (smallest {xi.min():g}), almost "
-            f"surely percentages; give ratios (0.003 for 0.3 %), or mark real ones as percentages ('50%')"
-        )
-    return xi
+    return _validate.per_mode_damping_ratios(values, where)
 
 
 def direct_damping(damping):

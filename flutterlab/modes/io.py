@@ -61,7 +61,8 @@ def _check_settings(data, where, n_modes) -> None:
                 if not (_validate.is_number(ratio) and np.isfinite(ratio)):
                     raise ModesDataError(f"{where}: damping_ratio[{k}] must be a finite number, got "
                                          f"{_validate.kind_of(ratio)} {_validate.show(ratio)}")
-                _validate.damping_ratio(float(ratio), f"{where}: damping_ratio[{k}]")
+            # the analysis' rule for one ratio per mode (a Rayleigh fit's high modes may exceed 0.2)
+            _validate.per_mode_damping_ratios(ratios, [f"{where}: damping_ratio[{k}]" for k in range(len(ratios))])
         elif "damping_ratio" in data:
             _validate.damping_ratio(_json_number(data, "damping_ratio", where), f"{where}: damping_ratio")
     except ModesDataError:
