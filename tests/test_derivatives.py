@@ -361,6 +361,12 @@ def test_the_swing_of_the_spline_is_measured_against_the_spread_of_the_points(tm
     for path in sorted(DATA.glob("*.csv")):
         fd = FlutterDerivatives.from_csv(path, missing="zero")
         fd.evaluate(np.array(fd.K_range).mean())
+    # a derivative measured nearly constant with scatter, at uneven points: the spline swings by ten times
+    # its spread of 0.02 (to about 0.8 and 1.2), a fifth of its value, which is no repeat to refuse (the
+    # limit is then half the magnitude)
+    ured = [2.0, 2.3, 6.0, 6.2, 12.0, 12.4, 20.0]
+    frame = pd.DataFrame({"Ured": ured, "H1": [1.0, 1.01, 0.99, 1.0, 1.01, 0.99, 1.0], "A2": np.array(ured) / 10})
+    FlutterDerivatives.from_frame(frame, missing="zero").evaluate(np.linspace(0.35, 3.0, 9))
     # the cardinal functions (point_weights) swing by their nature and are not refused
     FlutterDerivatives.from_csv(DATA / "bb3_derivatives.csv").point_weights("A2", 0.9)
 

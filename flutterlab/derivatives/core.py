@@ -48,6 +48,8 @@ MIN_OVERLAP = 1e-6
 #: Storebaelt table with one more row 0.05 from Ured 10, its values 3 % off, 2.6 (P1 then changes sign
 #: between Ured 5 and 10, and the section model fluttered at 9 m/s instead of 72 m/s).
 SWING = 1.0
+#: ... or by SWING times this fraction of their largest magnitude, where that is more than their spread.
+SWING_MAGNITUDE = 0.5
 #: ... sampled at this many points inside each interval between measured points.
 SWING_SAMPLES = 32
 #: Points closer than this fraction of the spacing next to them are named as the likely cause.
@@ -108,7 +110,9 @@ class _SplineGroup:
         between = (u[:-1, None] + np.diff(u)[:, None] * t).ravel()
         interpolated = spline(between)
         lo, hi = v.min(axis=0), v.max(axis=0)
-        spread = hi - lo
+        # the spread, or half the largest magnitude where that is larger: a derivative measured nearly
+        # constant, with scatter, may swing by its tiny spread between uneven points and mean nothing by it
+        spread = np.maximum(hi - lo, SWING_MAGNITUDE * np.abs(v).max(axis=0))
         beyond = np.maximum(interpolated - hi, lo - interpolated) / np.where(spread > 0, spread, np.inf)
         sample, column = np.unravel_index(np.argmax(beyond), beyond.shape)
         if not beyond[sample, column] > SWING:
@@ -124,7 +128,7 @@ class _SplineGroup:
             f"{self.source + ', ' if self.source else ''}derivative {self.names[column]}: between Ured "
             f"{u[interval]:g} and {u[interval + 1]:g} the cubic spline through its measured points reaches "
             f"{interpolated[sample, column]:.4g}, {beyond[sample, column]:.3g} times the spread of the measured "
-            f"values ({lo[column]:.4g} to {hi[column]:.4g}) beyond them, so it is no interpolation of the "
+            f"values ({lo[column]:.4g} to {hi[column]:.4g}, or half their magnitude) beyond them, so it is no interpolation of the "
             f"measurements{pair}"
         )
 
