@@ -63,7 +63,7 @@ CASES = {
         "06_in_wind_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
                              "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
                              "alternative_derivatives_file": DATA / "quasi_steady_round_ured.csv", "rho": 1.25},
-        []),
+        ["in_wind_summary.csv", "in_wind_roots.csv"]),
     "07 own 4-mode deck, Storebaelt perturbed (v); round-Ured set as the second: no flutter in range": (
         "07_sensitivity", {"modes_file": DATA / "four_mode_deck.json", "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
                            "alternative_derivatives_file": DATA / "quasi_steady_round_ured.csv", "rho": 1.25,
@@ -80,7 +80,7 @@ CASES = {
                          "section_derivatives_file": DATA / "quasi_steady_bluff_k.csv",
                          "flat_plate_wind_file": DATA / "four_mode_wind.json", "section_wind_file": DATA / "four_mode_wind.json",
                          "bridge_wind_file": DATA / "four_mode_wind.json", "speeds": [10, 25, 40], "rho": 1.25},
-        []),
+        ["buffeting_midspan.csv", "buffeting_rms.csv"]),
     "99 an empty results directory": ("99_summary", {}, []),
     "99 one result table only": ("99_summary", {"copy": "table_1.csv"}, ["summary.csv"]),
 }
@@ -212,8 +212,60 @@ def _summary_of_one_table(results):
     assert row["held to paper"] == 2 and bool(row["within_tolerance"])
 
 
-#: Numbers checked on the runs: the notebook's parameters reach the analysis it reports (06 and 08 write no
-#: table on other inputs: their cells' outputs are checked by nbval on the shipped data only).
+def _in_wind_of(modes_file, derivatives_file, rho, damping, case):
+    """Notebook 06's p-k roots and onset of one case are ``in_wind`` of the given files, rho and damping, at
+    the speeds of the K sweep (``speeds_for``)."""
+    import numpy as np
+
+    from flutterlab.derivatives import FlutterDerivatives
+    from flutterlab.flutter import in_wind, multimode
+    from flutterlab.flutter.pk import speeds_for
+    from flutterlab.modes import Modes
+
+    def check(results):
+        modes = Modes.from_json(modes_file, FlutterDerivatives.from_csv(derivatives_file))
+        expected = in_wind(modes, speeds_for(multimode(modes, rho=rho, damping=damping)), rho=rho, damping=damping)
+        roots = pd.read_csv(results / "in_wind_roots.csv")
+        roots = roots[roots["case"] == case].reset_index(drop=True)
+        assert list(roots["mode"]) == list(expected["mode"]) and list(roots["outcome"]) == list(expected["outcome"])
+        for column in ("U", "f_Hz", "damping_ratio"):
+            np.testing.assert_allclose(roots[column], expected[column], rtol=1e-9, atol=1e-12, equal_nan=True)
+        summary = pd.read_csv(results / "in_wind_summary.csv").set_index("case")
+        _onset_or_none(summary.loc[case, "U_f p-k"], expected.attrs["critical"])
+    return check
+
+
+def _buffeting_of(modes_file, derivatives_file, wind_file, speeds, rho, damping, model):
+    """Notebook 08's RMS of one model at every node is ``buffeting`` of the given files (the table continued
+    by the quasi-steady derivatives of the wind file's coefficients, as the notebook states), rho and damping,
+    at the given speeds below the model's limit."""
+    import numpy as np
+
+    import flutterlab
+    from flutterlab.buffeting import stable_speeds
+    from flutterlab.derivatives import FlutterDerivatives
+    from flutterlab.modes import Modes
+    from flutterlab.wind import read_wind
+
+    def check(results):
+        wind = read_wind(wind_file)
+        derivatives = FlutterDerivatives.from_csv(derivatives_file, extrapolate="hold").extended_by(
+            FlutterDerivatives.quasi_steady(wind.coefficients), ends="low_K")
+        modes = Modes.from_json(modes_file, derivatives)
+        below, _ = stable_speeds(modes, speeds, wind.coefficients, rho=rho, damping=damping)
+        expected = flutterlab.buffeting(modes, below, wind=wind.turbulence, coefficients=wind.coefficients,
+                                        admittance=wind.admittance, rho=rho, damping=damping).rms
+        rms = pd.read_csv(results / "buffeting_rms.csv")
+        rms = rms[rms["model"] == model].reset_index(drop=True)
+        assert len(below) and len(rms) == len(expected)
+        for column in ("U", "node", "p", "h", "alpha"):
+            np.testing.assert_allclose(rms[column], expected[column], rtol=1e-9, atol=1e-15)
+        midspan = pd.read_csv(results / "buffeting_midspan.csv")
+        assert sorted(midspan.loc[midspan["model"] == model, "U"]) == sorted(np.unique(below))
+    return check
+
+
+#: Numbers checked on the runs: the notebook's parameters reach the analysis it reports.
 NUMBERS = {
     "01 quasi-steady bluff deck, k abscissa, uneven Ured, rows reversed": _derivative_table(DATA / "quasi_steady_bluff_k.csv"),
     "01 Storebaelt perturbed, v abscissa, comment line, empty cell": _derivative_table(DATA / "storebaelt_perturbed_v.csv"),
@@ -231,6 +283,12 @@ NUMBERS = {
         REPOSITORY / "data" / "modes" / "full_bridge_modes.json", [DATA / "quasi_steady_bluff_k.csv"], 1.22, 0.003,
         bridge="IABSE"),
     "99 one result table only": _summary_of_one_table,
+    "06 own 4-mode deck and section model, other derivatives: no benchmark step, nothing compared": _in_wind_of(
+        DATA / "four_mode_deck.json", DATA / "storebaelt_perturbed_v.csv", 1.25, 0.003,
+        "full bridge, storebaelt_perturbed_v"),
+    "08 own 4-mode deck and section model, Kaimal wind with a coefficient table, Storebaelt perturbed (v)": _buffeting_of(
+        DATA / "four_mode_deck.json", DATA / "storebaelt_perturbed_v.csv", DATA / "four_mode_wind.json", [10, 25, 40],
+        1.25, 0.003, "full bridge"),
 }
 
 
