@@ -19,7 +19,7 @@ from flutterlab.flutter import multimode
 from flutterlab.flutter.plausibility import check_modes, equivalent_section
 from flutterlab.modes import Modes
 
-from shipped import BB3, CANTILEVER, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT
+from shipped import BB3, CANTILEVER, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT, THREE_SPAN
 
 
 def _messages(modes, rho=1.22):
@@ -43,6 +43,11 @@ def test_the_shipped_inputs_are_plausible():
     assert _messages(Modes.from_json(FULL_BRIDGE_MODES, d)) == []
     assert _messages(Modes.section_from_json(SECTION_MODEL, FlutterDerivatives.from_csv(STOREBAELT))) == []
     assert _messages(modal(read_model(CANTILEVER), 8), rho=1.25) == []
+    # a mode is bending where the deck translates more than its edges move by the rotation: the full
+    # bridge's lowest of each kind (T-S-1 and T-A-1 sway the deck too, by less than they twist it)
+    _, _, bending, torsion = equivalent_section(Modes.from_json(FULL_BRIDGE_MODES, d))
+    labels = list(Modes.from_json(FULL_BRIDGE_MODES, d).labels)
+    assert (labels[bending], labels[torsion]) == ("L-S-1", "T-S-1")
 
 
 def test_a_section_models_mass_is_its_equivalent_mass():
@@ -110,3 +115,30 @@ def test_the_analyses_warn_and_strict_refuses(tmp_path, capsys):
     status = main(["flutter", "--modes", str(path), "--derivatives", str(BB3), "--strict"])
     err = capsys.readouterr().err
     assert status == 1 and "error: multimode: mass ratio" in err
+
+
+def test_a_mode_that_hardly_moves_the_deck_does_not_set_its_mass():
+    """The three-span bridge's 30 modes hold pylon modes that barely move the deck (L-A-1 at 6.544 rad/s:
+    its equivalent mass per deck length is 2.6e9 kg/m). Listed first, such a mode was taken as "the lowest
+    bending mode", and the warning told a user to check the units of a valid model (--strict refused it).
+    The lowest mode of each kind that moves the deck is taken, whatever the order of the modes."""
+    modes = modal(read_model(THREE_SPAN), 30)
+    labels = list(modes.labels)
+    m, I, bending, torsion = equivalent_section(modes)
+    # the deck section's mass and mass inertia (6400 kg/m, 2e5 kg m^2/m), which a deck mode carries plus the
+    # stays' and pylons' share (and less the 1-2 % of the quadrature on the deck's nodes)
+    section = next(iter(json.loads(THREE_SPAN.read_text(encoding="utf-8"))["sections"].values()))
+    assert 0.98 <= m / section["mass"] <= 1.15 and 0.98 <= I / section["mass_inertia"] <= 1.15, (m, I)
+    assert _messages(modes, rho=1.25) == []
+    for first in range(len(labels)):
+        reordered = modes.select([labels[first]] + labels[:first] + labels[first + 1:])
+        assert _messages(reordered, rho=1.25) == [], labels[first]
+        assert equivalent_section(reordered)[:2] == pytest.approx((m, I), rel=1e-12)
+    # a pair of a pylon mode and a torsional one has no bending mode that moves the deck: a single mode
+    # cannot tell a unit slip from a mode off the deck, so it is warned, naming both causes
+    alone = [equivalent_section(modes.select([label]))[0] for label in labels]
+    pylon = int(np.nanargmax(alone))
+    assert alone[pylon] > 1e4 * m
+    messages = _messages(modes.select([labels[pylon], labels[torsion]]), rho=1.25)
+    assert any("mass ratio" in text and f"(mode 1, {labels[pylon]}, the lowest bending mode" in text
+               and "whether that mode moves the deck" in text for text in messages), messages
