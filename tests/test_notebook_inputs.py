@@ -59,6 +59,11 @@ CASES = {
         ["full_bridge_combinations.csv", "full_bridge_section_models.csv", "full_bridge_sensitivity.csv"]),
     "04 the asymmetric bridge with 20 modes, 0.5 % damping": (
         "04_asymmetric_cable_stayed", {"n_modes": 20, "damping": 0.005, "run_direct": False}, ["asymmetric_combinations.csv"]),
+    "04 the three-span bridge as the model, its own regions (pylon modes among its 30)": (
+        "04_asymmetric_cable_stayed", {"model_file": REPOSITORY / "data" / "models" / "three_span_cable_stayed.json",
+                                       "main_span": [130.0, 515.0], "side_spans": {"LS": [0.0, 130.0], "SS": [515.0, 645.0]},
+                                       "pylons": {"HP": 130.0, "LP": 515.0}, "run_direct": False},
+        ["asymmetric_combinations.csv"]),
     "06 own 4-mode deck and section model, other derivatives: no benchmark step, nothing compared": (
         "06_in_wind_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
                              "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
@@ -307,6 +312,9 @@ def test_notebook_runs_on_other_inputs(case, tmp_path):
         NUMBERS[case](tmp_path)
     if notebook != "99_summary":
         assert "remarks on the shipped data off" in text, f"{case}: compared with the paper on other inputs"
+        # the paper's Table 8 and Table 9's pattern beside another bridge's numbers
+        assert "against MIDAS" not in text and "paper U/U(30)" not in text, f"{case}: the paper's tables shown"
+        assert "FlutterlabWarning" not in text, f"{case}: warned"
         written = {path.name for path in tmp_path.glob("table_*.csv")}
         assert not written, f"{case}: wrote the paper's comparison tables {sorted(written)} on other inputs"
     elif not expected:
