@@ -1,8 +1,17 @@
 """Fixtures that several test modules share."""
 
+import os
+import sys
 import warnings
 
-import pytest
+# One BLAS thread, as make test sets (OPENBLAS_NUM_THREADS=1), unless the run says otherwise (make
+# portability's two): a plain `pytest` would otherwise run OpenBLAS on every core, and the bitwise
+# comparisons with Dask workers (one thread each, as Dask's nanny gives them) and the committed digits
+# were made on one. It must be set before numpy loads OpenBLAS.
+if "numpy" not in sys.modules:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import pytest  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -120,6 +120,10 @@ def test_participation_names_both_modes(section):
     assert list(p["label"]) == ["V-1", "T-1"]
     assert p["amplitude"].max() == pytest.approx(1.0)
     assert (p["mass_weighted"] > 0.1).all()  # coupled flutter: both modes take part
+    # phases relative to the mode of the largest mass-weighted share: that one's is 0, and not -0.000 in a table
+    reference = p["mass_weighted"].idxmax()
+    assert p.loc[reference, "phase_deg"] == 0.0 and not np.signbit(p.loc[reference, "phase_deg"])
+    assert "-0.000" not in p.round(3).to_string()
 
 
 def test_no_flutter_in_the_range_is_said_plainly(section):

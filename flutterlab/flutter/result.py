@@ -180,15 +180,22 @@ def modal_participation(modes, vector, numbers) -> pd.DataFrame:
     y = np.asarray(vector)
     amplitude = np.abs(y)
     weighted = np.sqrt(mass) * amplitude
-    reference = y[np.argmax(weighted)]
     return pd.DataFrame({
         "mode": numbers,  # the modes' numbers in the file, from 1 (a selection keeps them)
         "label": list(modes.labels),
         "omega": np.asarray(modes.omega, dtype=float),
         "amplitude": amplitude / amplitude.max(),
         "mass_weighted": weighted / weighted.max(),
-        "phase_deg": np.degrees(np.angle(y / reference)),
+        "phase_deg": _phases(y, int(np.argmax(weighted))),
     })
+
+
+def _phases(y, reference: int) -> np.ndarray:
+    """Phase (deg) of each coordinate relative to ``y[reference]``: that one's exactly 0 (``y/y`` in floating
+    point can leave -1e-17 of an angle, which a table prints as "-0.000")."""
+    phases = np.degrees(np.angle(y / y[reference]))
+    phases[reference] = 0.0
+    return phases
 
 
 def distinct_names(shares, labels, captured=None, beyond=None) -> list:
@@ -254,7 +261,6 @@ def direct_participation(modes, asm, vector) -> pd.DataFrame:
         return pd.DataFrame(columns=DIRECT_PARTICIPATION_COLUMNS)
     y = _modal_coordinates(modes, asm, vector[:, None])[:, 0]
     amplitude = np.abs(y)
-    reference = y[np.argmax(amplitude)]
     mnorm = np.real(vector.conj() @ (asm.M @ vector))
     return pd.DataFrame({
         "mode": np.arange(1, len(y) + 1),  # numbered from 1, as everywhere a user reads them
@@ -262,7 +268,7 @@ def direct_participation(modes, asm, vector) -> pd.DataFrame:
         "omega": modes.omega,
         "amplitude": amplitude / amplitude.max(),
         "mass_weighted": amplitude / amplitude.max(),
-        "phase_deg": np.degrees(np.angle(y / reference)),
+        "phase_deg": _phases(y, int(np.argmax(amplitude))),
         "energy_share": amplitude**2 / mnorm,
     })
 
