@@ -48,6 +48,10 @@ CASES = {
         "03_three_span_cable_stayed", {"model_file": REPOSITORY / "data" / "models" / "cantilever_airfoil.json",
                                        "damping": 0.0, "n_modes": 8, "n_K": 24},
         ["three_span_onsets.csv"]),
+    "03 the asymmetric bridge, its measured derivatives: the default grid within them": (
+        "03_three_span_cable_stayed", {"model_file": REPOSITORY / "data" / "models" / "asymmetric_cable_stayed.json",
+                                       "n_modes": 12, "n_K": 12},
+        ["three_span_onsets.csv"]),
     "05 own 4-mode deck and section model; derivatives on round Ured: no flutter in range": (
         "05_full_bridge_iabse", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
                                  "derivatives_file": DATA / "quasi_steady_round_ured.csv",
@@ -138,6 +142,23 @@ def _lighter_three_span_onsets(results):
     assert len(onsets) == len(result.onsets)
     np.testing.assert_allclose(onsets["U"], result.onsets["U"], rtol=1e-9)
     assert list(onsets["mode"]) == list(result.onsets["mode"])
+
+
+def _asymmetric_in_notebook_03(results):
+    """Notebook 03 on a model with measured derivatives: its onsets are the direct analysis on the paper's
+    grid brought within their range (0.25 to the table's largest K)."""
+    import numpy as np
+
+    from flutterlab.fem import read_model
+    from flutterlab.flutter.direct import direct
+
+    model = read_model(REPOSITORY / "data" / "models" / "asymmetric_cable_stayed.json")
+    K_max = model.decks[0].derivatives.K_range[1]
+    assert K_max < 4.0  # the paper's grid would leave the table
+    result = direct(model, rho=1.25, damping=0.003, K=np.geomspace(0.25, K_max, 12), n_modes_for_damping=2)
+    onsets = pd.read_csv(results / "three_span_onsets.csv")
+    assert len(onsets) == len(result.onsets) > 0
+    np.testing.assert_allclose(onsets["U"], result.onsets["U"], rtol=1e-9)
 
 
 def _derivative_table(path):
@@ -276,6 +297,7 @@ NUMBERS = {
     "01 Storebaelt perturbed, v abscissa, comment line, empty cell": _derivative_table(DATA / "storebaelt_perturbed_v.csv"),
     "02 stiffer cantilever, other rho and damping": _stiffer_cantilever_direct,
     "03 lighter deck, 1 % damping, other rho": _lighter_three_span_onsets,
+    "03 the asymmetric bridge, its measured derivatives: the default grid within them": _asymmetric_in_notebook_03,
     "04 the asymmetric bridge with 20 modes, 0.5 % damping": _asymmetric_all_modes,
     "05 own 4-mode deck and section model; derivatives on round Ured: no flutter in range": _all_mode_combination(
         DATA / "four_mode_deck.json", DATA / "quasi_steady_round_ured.csv", 1.22, 0.003),

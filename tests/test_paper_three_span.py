@@ -39,6 +39,25 @@ def test_the_comparison_is_on_for_the_shipped_inputs_only(study):
     assert not three_span.load(paper.shipped("models/cantilever_airfoil.json")).compare
 
 
+def test_the_default_grid_is_the_papers_within_the_measured_derivatives():
+    """K_min, K_max None: the paper's 0.25 and 4 for the shipped bridge (Theodorsen's closed form has no
+    range), and within the measured range of a model whose deck carries a table (the asymmetric bridge's
+    Storebaelt girder, its own width the analysis'), so that notebook 03 runs on it as it is; a given end is
+    kept, and a range left empty is refused by name."""
+    from flutterlab.errors import AnalysisInputError
+    from flutterlab.fem import read_model
+
+    assert three_span.grid_range(read_model(MODEL)) == (0.25, 4.0)
+    asymmetric = read_model(paper.shipped("models/asymmetric_cable_stayed.json"))
+    measured = asymmetric.decks[0].derivatives.K_range
+    assert three_span.grid_range(asymmetric) == (max(0.25, measured[0]), min(4.0, measured[1]))
+    assert three_span.grid_range(asymmetric, K_max=1.0) == (0.25, 1.0)
+    assert three_span.grid_range(asymmetric, K_min=2.0, K_max=3.0) == (2.0, 3.0)  # given: the analysis refuses it
+    with pytest.raises(AnalysisInputError, match=r"K range \[2, 1.25"):
+        three_span.grid_range(asymmetric, K_min=2.0)
+    assert three_span.load(MODEL, K_min=0.25, K_max=4.0).compare  # the published grid, given or not
+
+
 def test_torsional_frequencies_are_the_shaft_held_at_the_pylons(study):
     """Single-plane stays give no torsional restraint: the main span twists as a shaft fixed at both
     pylons, here 16 linear elements with consistent inertia: omega_n^2 = (c/h)^2 6(1 - cos t)/(2 + cos t),

@@ -148,7 +148,8 @@ def aero_terms_present(terms, where: str):
     return list(terms)
 
 
-def _policy(derivatives) -> str:
+def extrapolation_policy(derivatives) -> str:
+    """The derivatives' policy beyond their measured range ("raise" unless they say otherwise)."""
     for name in ("extrapolate", "extrapolation"):
         value = getattr(derivatives, name, None)
         if isinstance(value, str):
@@ -169,7 +170,7 @@ def deck_ranges(terms, B_ref: float) -> list[tuple[float, float]]:
 def within_measured_range(terms, K: np.ndarray, B_ref: float) -> None:
     """Refuse, before any solve, a K outside a deck's measured range under extrapolate="raise"."""
     for term, (lo, hi) in zip(terms, deck_ranges(terms, B_ref)):
-        if _policy(term.derivatives) != "raise":
+        if extrapolation_policy(term.derivatives) != "raise":
             continue
         tol = 1e-12 * max(hi if np.isfinite(hi) else 1.0, 1.0)
         if K.min() < lo - tol or K.max() > hi + tol:

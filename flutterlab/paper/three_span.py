@@ -38,7 +38,9 @@ import pandas as pd
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
 from ..flutter import classical, direct, multimode
+from ..errors import AnalysisInputError
 from ..flutter.direct import rayleigh_coefficients
+from ..flutter.inputs import deck_ranges, extrapolation_policy
 from ..modes import Modes
 from .comparison import Group, Table, Text, compare as compare_rows, paper_table, table
 from .sources import Comparison, decide_compare
@@ -547,13 +549,33 @@ class ThreeSpan:
                      f"omega_f = {theirs[1]:.4f} rad/s"])
 
 
-def load(model_file, rho=1.25, damping=0.003, rayleigh_modes=2, n_modes=30, K_min=0.25, K_max=4.0, n_K=36,
+def grid_range(model, K_min=None, K_max=None) -> tuple[float, float]:
+    """The K range of the sweep: the caller's ends, and in place of each None the published one
+    (:data:`PUBLISHED`, 0.25 and 4) brought within every deck's measured derivatives (in the analysis'
+    K, that of the first deck's width), so that a model with measured derivatives runs as it is.
+    Explicit ends are kept as given (a K outside a measured range is then refused by the analysis)."""
+    lo, hi = PUBLISHED["K_min"], PUBLISHED["K_max"]
+    if model.decks:
+        refused = [deck for deck in model.decks if extrapolation_policy(deck.derivatives) == "raise"]
+        for deck_lo, deck_hi in deck_ranges(refused, model.decks[0].B):
+            lo, hi = max(lo, deck_lo), min(hi, deck_hi)
+    K_min = lo if K_min is None else K_min
+    K_max = hi if K_max is None else K_max
+    if not 0 < K_min < K_max:
+        raise AnalysisInputError(f"three-span study: the K range [{K_min:g}, {K_max:g}] is empty; the decks' "
+                                 "measured derivatives and the given K_min, K_max leave no reduced frequency")
+    return float(K_min), float(K_max)
+
+
+def load(model_file, rho=1.25, damping=0.003, rayleigh_modes=2, n_modes=30, K_min=None, K_max=None, n_K=36,
          compare=None) -> ThreeSpan:
-    """The :class:`ThreeSpan` of a model file on the geometric grid ``K_min .. K_max`` (``n_K`` points);
-    ``compare`` as the notebooks' parameter (None: on only for :data:`SHIPPED` with :data:`PUBLISHED`)."""
+    """The :class:`ThreeSpan` of a model file on the geometric grid ``K_min .. K_max`` (``n_K`` points;
+    None: :func:`grid_range`'s); ``compare`` as the notebooks' parameter (None: on only for
+    :data:`SHIPPED` with :data:`PUBLISHED`)."""
+    model = read_model(model_file)
+    K_min, K_max = grid_range(model, K_min, K_max)
     given = {"rho": rho, "damping": damping, "rayleigh_modes": rayleigh_modes, "n_modes": n_modes,
              "K_min": K_min, "K_max": K_max, "n_K": n_K}
     comparison = decide_compare(compare, files={model_file: SHIPPED},
                                 values={name: (value, PUBLISHED[name]) for name, value in given.items()})
-    return ThreeSpan(read_model(model_file), rho, damping, rayleigh_modes, n_modes, np.geomspace(K_min, K_max, n_K),
-                     comparison)
+    return ThreeSpan(model, rho, damping, rayleigh_modes, n_modes, np.geomspace(K_min, K_max, n_K), comparison)
