@@ -267,6 +267,16 @@ def test_a_models_report_explains_no_p_k_table_it_does_not_show(tmp_path, capsys
     section = html[html.index("In-wind response"):html.index("Buffeting response")]
     assert "The in-wind (p-k) analysis of a finite-element model is not part of this report." in section
     assert "outside the table" not in section and "Scanlan" not in section and "<pre" not in section
+    # the participation lists the modes of a mass-weighted share of at least 1e-3 and counts the others (their
+    # phases are round-off's): the direct analysis' own participation, with the command's defaults
+    from flutterlab.app import workflow
+
+    share = direct(read_model(AIRFOIL), **workflow.MODEL_DEFAULTS).participation["mass_weighted"]
+    left = int((share < 1e-3).sum())
+    assert left > 0 and (share >= 1e-3).sum() >= 2
+    table = html[html.index("Participation of the structural modes"):html.index("In-wind response")]
+    assert table.count("<tr") == 1 + int((share >= 1e-3).sum())  # the header and one row per listed mode
+    assert f"{left} more modes below 0.001 of the largest mass-weighted share" in table
 
 
 def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for(tmp_path, capsys):

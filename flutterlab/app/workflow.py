@@ -40,6 +40,21 @@ MODEL_DEFAULTS = {"rho": AIR_DENSITY, "damping": DAMPING_RATIO}
 #: A structural mode "participates" when its mass-weighted share of the critical
 #: eigenvector is at least this (the largest is 1).
 PARTICIPATION_THRESHOLD = 0.1
+#: The report's participation table lists the modes whose mass-weighted share is at least this: the
+#: phase of a share of 1e-6 is that of round-off in a direct analysis, and a 30-mode table of zeros hides
+#: the two or three that flutter (participation.csv, with --out, has every mode).
+PARTICIPATION_LISTED = 1e-3
+
+
+def listed_participation(participation):
+    """``(rows, left_out)``: the participation table by decreasing mass-weighted share, its rows of at
+    least PARTICIPATION_LISTED, and a sentence on the others ("" where there are none)."""
+    ordered = participation.sort_values("mass_weighted", ascending=False)
+    listed = ordered[ordered["mass_weighted"] >= PARTICIPATION_LISTED]
+    left = len(ordered) - len(listed)
+    return listed, ("" if left == 0 else
+                    f"{left} more mode{'s' if left > 1 else ''} below {PARTICIPATION_LISTED:g} of the largest "
+                    "mass-weighted share (every mode in participation.csv, written by --out DIR)")
 
 
 @dataclass
