@@ -113,7 +113,7 @@ test: suite nbval reproduction check-pages
 # processes of two spinning OpenBLAS threads each on two cores slow each other down); the second,
 # on one BLAS thread, spreads its tests over the cores as make test does.
 PORTABLE_TESTS := $(wildcard tests/test_flutter_*.py) $(wildcard tests/test_fem_*.py) tests/test_modes.py \
-  tests/test_sensitivity.py tests/test_uncertainty.py tests/test_flutter_classical.py tests/test_paper_iabse.py tests/test_paper_studies.py
+  tests/test_sensitivity.py tests/test_uncertainty.py tests/test_paper_iabse.py tests/test_paper_studies.py
 PORTABILITY_SETTINGS := "OPENBLAS_CORETYPE=Sandybridge OPENBLAS_NUM_THREADS=2 TEST_PROCESSES=0" \
   "OPENBLAS_CORETYPE=Prescott OPENBLAS_NUM_THREADS=1 NPY_DISABLE_CPU_FEATURES=X86_V3,X86_V4,AVX512_ICL,AVX512_SPR"
 

@@ -148,3 +148,19 @@ def test_compare_states_is_off_when_the_model_lacks_the_states():
                              compare=True)
     forced.direct_result = forced.all_modes
     assert forced.compare and not forced.compare_states
+
+
+def test_the_branch_plot_draws_the_critical_branch_whatever_its_rank(study):
+    """Fig. 6 draws the lowest branches and the one that flutters, even where it is not among them (on the
+    asymmetric bridge in notebook 03 the critical branch was the tenth: the figure said "5 of 8 branches
+    shown", drew four, and marked U_f on none); the title counts the model's branches."""
+    import matplotlib.pyplot as plt
+
+    critical = study.direct_result.critical
+    n = int(critical.branch)  # the lowest n branches leave the critical one out
+    fig = study.branch_plot(n_branches=n)
+    labels = [line.get_label() for line in fig.axes[0].get_lines() if not line.get_label().startswith("_")]
+    assert any(label.endswith(f"{critical.mode} (critical)") for label in labels), labels
+    n_all = study.direct_result.branches["branch"].nunique()
+    assert f"of {n_all} branches shown" in fig.axes[0].get_title()
+    plt.close(fig)

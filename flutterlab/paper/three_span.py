@@ -28,7 +28,6 @@ model to have them (:attr:`ThreeSpan.compare_states`).
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -418,11 +417,11 @@ class ThreeSpan:
     # --------------------------------------------------------------- Fig. 6 and the eigenvectors
 
     def branch_plot(self, n_branches=8):
-        """Fig. 6: the logarithmic decrement and frequency of the lowest branches against U; on the shipped
-        inputs zoomed to where its two states lie."""
-        result = self.direct_result
-        lowest = dataclasses.replace(result, branches=result.branches[result.branches["branch"] < n_branches])
-        fig = lowest.plot()
+        """Fig. 6: the logarithmic decrement and frequency of the ``n_branches`` lowest branches against U,
+        with the critical one and any that changes sign in the speeds drawn (whatever their rank: on another
+        model the branch that flutters need not be among the lowest); on the shipped inputs zoomed to where
+        its two states lie."""
+        fig = self.direct_result.plot(branches=n_branches)
         if self.compare:  # the range where the shipped model's two states lie
             fig.axes[0].set_ylim(-0.05, 0.4)
             fig.axes[1].set_xlim(0.0, 160.0)
