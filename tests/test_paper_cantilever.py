@@ -42,6 +42,14 @@ def test_the_comparison_is_on_for_the_paper_inputs_only(study, foreign):
     assert cantilever.load(MODEL, rho=1.0, compare=True).compare
 
 
+def test_the_description_names_a_missing_fundamental_mode_in_words(study):
+    """With two modes the cantilever has no lateral one among them: the description says so in words
+    (it printed "fundamental modes L None, V V-1, T T-1"); with the paper's ten it names all three."""
+    two = repr(cantilever.load(MODEL, n_modes=2).describe())
+    assert "None" not in two and "L none among these modes, V V-1, T T-1" in two
+    assert "none" not in repr(study.describe())
+
+
 def test_nothing_about_the_paper_on_other_inputs(foreign, tmp_path):
     for method in (foreign.printed_properties, foreign.inertia_misprint, foreign.torsion_chain,
                    foreign.not_reproduced):

@@ -208,7 +208,7 @@ class Cantilever:
         return Text([f"model: m = {self.m:.4g} kg/m, I_m = {self.I_m:.4g} kg m^2/m, GJ = {self.GJ:.4g} N m^2, "
                      f"B = {self.B:g} m,",
                      f"span = {self.span:g} m, {self.n_elements} elements; fundamental modes "
-                     f"L {f['L']}, V {f['V']}, T {f['T']}"])
+                     + ", ".join(f"{kind} {f[kind] or 'none among these modes'}" for kind in ("L", "V", "T"))])
 
     def mode_table(self) -> Table:
         """The natural modes with their labels (V/L/T and rank), as Table 1 names them."""
