@@ -43,8 +43,8 @@ PLAUSIBLE_INERTIA_RATIO = (0.02, 200.0)
 #: spans' first lateral mode is about 27 s) to 60 rad/s.
 PLAUSIBLE_LOWEST_FREQUENCY = (0.15, 60.0)
 #: A mode moves the deck where its equivalent mass (inertia) per deck length is at most this many times
-#: the least of the modes of its kind.  The three-span bridge's deck modes carry 1.0-13 times the least
-#: (the stays' and pylons' share), its pylons' lateral modes 6e4 times.
+#: the least of the modes of its kind.  The three-span bridge's bending modes carry 1.0-13.5 times the least
+#: (the stays' and pylons' share), its pylons' lateral modes 6.5e4 and 3.9e5 times; its torsional 1.0-1.25.
 DECK_MODE = 30.0
 
 
