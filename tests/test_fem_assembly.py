@@ -236,6 +236,23 @@ def test_wind_parallel_to_the_deck_axis_is_named():
         assemble(model)
 
 
+@pytest.mark.parametrize("turn", [180.0, 120.0])
+def test_a_deck_that_turns_back_is_named_at_its_node(turn):
+    # a mistyped coordinate: the deck's next element points back (the axis at the node, the mean of its
+    # elements' directions, is then zero or far from both); no bridge deck turns by more than 90 degrees
+    deck = Deck(20.0, None, wind=(0.0, 1.0, 0.0))
+    model = Model()
+    angle = np.radians(180.0 - turn)
+    pts = [(0, 0, 0), (10, 0, 0), (10 - 5 * np.cos(angle), 5 * np.sin(angle), 0), (0, 20, 0)]
+    nodes = [model.add_node(*p) for p in pts]
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        model.add_beam(a, b, SECTION, deck=deck)
+    model.fix(nodes[0])
+    with pytest.raises(ModelError, match=rf"deck node {nodes[1]}: the deck turns back by {turn:.0f} degrees "
+                                         rf"between its elements to nodes {nodes[0]} and {nodes[2]}"):
+        assemble(model).deck_stations()
+
+
 def test_deck_stations_and_section_matrices():
     deck = Deck(20.0, None, wind=(0.0, 1.0, 0.0))
     model = Model()

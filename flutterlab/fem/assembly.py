@@ -463,9 +463,18 @@ class Assembly:
         for node in order:
             # the deck axis at a node: mean of the adjacent elements' directions of increasing s
             direction = np.zeros(3)
+            along = []
             for other, _ in neighbours[node]:
                 step = self.model.nodes[other] - self.model.nodes[node]
-                direction += np.sign(s[other] - s[node]) * step / np.linalg.norm(step)
+                along.append(np.sign(s[other] - s[node]) * step / np.linalg.norm(step))
+                direction += along[-1]
+            if len(along) == 2 and along[0] @ along[1] < 0:
+                # a mistyped coordinate, not a bridge: the mean axis is zero (or far from both
+                # elements' at a sharp turn), and with it the section's h, p and alpha there
+                turn = np.degrees(np.arccos(np.clip(along[0] @ along[1], -1.0, 1.0)))
+                first, second = (other for other, _ in neighbours[node])
+                raise ModelError(f"deck node {node}: the deck turns back by {turn:.0f} degrees between its "
+                                 f"elements to nodes {first} and {second} (more than 90); check their coordinates")
             self._station_direction.setdefault(node, (direction, deck, neighbours[node][0][1].up))
         return pd.DataFrame(rows)
 
