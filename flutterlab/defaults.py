@@ -17,3 +17,6 @@ CONTINUATIONS = ("quasi-steady", "none")
 #: Sub-intervals per interval between deck stations on which the buffeting load's coherence is integrated
 #: (flutterlab.buffeting.analysis, "Loads"); here so that the command's parser can show the default.
 SUBDIVISIONS = 4
+#: The natural modes of a finite-element model that its buffeting analysis combines (its direct flutter
+#: analysis follows as many branches); here so that the command's parser can show it.
+MODEL_BUFFETING_MODES = 30

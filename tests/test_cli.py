@@ -279,14 +279,21 @@ def test_a_models_report_explains_no_p_k_table_it_does_not_show(tmp_path, capsys
     assert f"{left} more modes below 0.001 of the largest mass-weighted share" in table
 
 
-def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for(tmp_path, capsys):
+def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for_and_its_buffeting(tmp_path, capsys):
     page = tmp_path / "report.html"
+    wind = json.loads((DATA / "wind" / "iabse_tg31_2a_wind.json").read_text())
+    wind["coefficients"].update(B=40.0, D=4.0)  # the airfoil's width
+    (tmp_path / "wind.json").write_text(json.dumps(wind))
     status, _, err = run(["report", "--quiet", "--model", AIRFOIL, "--damping", "0.005", "--cluster", "local",
-                          "--workers", "2", "-o", page], capsys)
+                          "--workers", "2", "--wind", tmp_path / "wind.json", "-U", "20", "40", "-o", page], capsys)
     assert status == 0, err
     html = page.read_text(encoding="utf-8")
     assert "K sweep solved on a LocalCluster of 2 worker processes" in html
     assert f"{direct(read_model(AIRFOIL), damping=0.005).critical.U:.2f} m/s" in html
+    # the buffeting of the model's 30 lowest modes, with its flutter analysis' Rayleigh damping
+    section = html[html.index("Buffeting response"):html.index("Files")]
+    assert "not part of this report" not in section and "RMS buffeting response" in section
+    assert "0.005 to " in section and "over the 30 modes" in section
     # a cluster for modes is refused before a kernel starts
     status, _, err = run(["report", "--quiet", "--modes", MODES, "--derivatives", BB3, "--cluster", "local",
                           "-o", tmp_path / "r.html"], capsys)

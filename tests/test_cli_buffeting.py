@@ -12,9 +12,10 @@ import flutterlab
 from flutterlab import FlutterDerivatives, Modes
 from flutterlab.app.command import main
 from flutterlab.buffeting import design_summary
+from flutterlab.fem import modal, read_model
 from flutterlab.wind import read_wind
 
-from shipped import BB3, DATA, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT
+from shipped import BB3, DATA, FULL_BRIDGE_MODES, SECTION_MODEL, STOREBAELT, THREE_SPAN
 
 WIND_2A = DATA / "wind" / "iabse_tg31_2a_wind.json"
 WIND_11C = DATA / "wind" / "iabse_tg31_11c_wind.json"
@@ -124,6 +125,50 @@ def test_section_with_the_design_summary(capsys):
     assert ("NOT MET" in out) == (not summary.met)
     for row in summary.crossings.itertuples():
         assert f"{row.direction} {100 * row.threshold:g} % at U = {row.U:.2f} m/s" in out
+
+
+def _wind_on(tmp_path, B, D):
+    """Step 2a's wind file with its static coefficients referred to another deck's width and depth."""
+    data = json.loads(WIND_2A.read_text())
+    data["coefficients"].update(B=B, D=D)
+    path = tmp_path / "wind.json"
+    path.write_text(json.dumps(data))
+    return path
+
+
+def test_a_model_combines_its_lowest_modes_damped_as_its_flutter_analysis(tmp_path, capsys):
+    wind_path = _wind_on(tmp_path, 18.0, 2.5)  # the three-span deck's width
+    status, out, err = run(["buffeting", "--model", THREE_SPAN, "--wind", wind_path, "-U", 10, 20,
+                            "--damping", 0.005], capsys)
+    assert status == 0, err
+    modes = modal(read_model(THREE_SPAN), 30)
+    # the direct analysis' Rayleigh damping, C = a0 M + a1 K: 0.5 % at modes 1 and 2, a0 / (2 w) + a1 w / 2 at each
+    w1, w2 = modes.omega[:2]
+    a0, a1 = np.linalg.solve([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]], [0.005, 0.005])
+    wind = read_wind(wind_path)
+    expected = flutterlab.buffeting(modes, [10, 20], wind=wind.turbulence, coefficients=wind.coefficients,
+                                    admittance=wind.admittance, damping=a0 / (2 * modes.omega) + a1 * modes.omega / 2)
+    node = int(out.split("RMS buffeting response at node ")[1].split()[0])  # midspan, by default
+    ours = expected.rms[expected.rms["node"] == node][["U", "p", "h", "alpha"]].to_numpy()
+    np.testing.assert_allclose(_printed(out, node), ours, rtol=6e-4)  # four significant digits printed
+    assert "its 30 lowest natural modes" in out and "direct analysis" not in out
+    assert "the Rayleigh damping of the model's flutter analysis, 0.005 at modes 1 and 2 (caller)" in out
+    # its deck's derivatives are Theodorsen's, defined at every K: nothing is continued
+    assert "quasi-steady derivatives" not in out
+
+
+@pytest.mark.parametrize("damping, words", [
+    (None, ["has no damping", "its structural damping is zero and the wind does not damp it",
+            "give a structural damping ratio"]),
+    ("0.005,0.004", ["a model's damping is one ratio"]),
+])
+def test_a_models_damping_is_one_rayleigh_ratio_and_not_none(tmp_path, capsys, damping, words):
+    # the paper's default of no structural damping leaves the pylons' modes, which move no deck, undamped
+    argv = ["buffeting", "--model", THREE_SPAN, "--wind", _wind_on(tmp_path, 18.0, 2.5), "-U", 10]
+    status, out, err = run(argv + ([] if damping is None else ["--damping", damping]), capsys)
+    assert status == 1 and "Traceback" not in err
+    for word in words:
+        assert word in err, err
 
 
 @pytest.mark.parametrize("change, words", [

@@ -17,7 +17,7 @@ from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.errors import AnalysisInputError, ModelError
 from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
-from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients
+from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients, rayleigh_modal_ratios
 
 MODEL = Path(__file__).resolve().parents[1] / "data" / "models" / "cantilever_airfoil.json"
 #: Table 2, 'Present' columns: modes combined -> (U_f m/s, omega_f rad/s).
@@ -185,6 +185,11 @@ def test_direct_with_rayleigh_damping_equals_multimode_with_its_modal_ratios(mod
     d = direct(model, damping=0.005).critical
     m = multimode(modes, damping=xi).critical
     assert d.U == pytest.approx(m.U, rel=1e-7)
+    # what a modal analysis of the model's modes (its buffeting) is damped by: these ratios, of a selection too
+    np.testing.assert_allclose(rayleigh_modal_ratios(0.005, modes), xi, rtol=1e-12)
+    np.testing.assert_allclose(rayleigh_modal_ratios(0.005, modes, omega=modes.omega[2:4]), xi[2:4], rtol=1e-12)
+    np.testing.assert_allclose(rayleigh_modal_ratios(((modes.omega[0], 0.005), (modes.omega[1], 0.005)), modes), xi,
+                               rtol=1e-12)
 
 
 def test_direct_bad_input(model):

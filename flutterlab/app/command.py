@@ -24,7 +24,7 @@ import warnings
 import flutterlab  # flutterlab.buffeting: loaded on first use (the package's lazy names)
 from ..errors import FlutterlabError, FlutterlabWarning
 from .. import __version__, app
-from ..defaults import AIR_DENSITY, CONTINUATIONS, SUBDIVISIONS
+from ..defaults import AIR_DENSITY, CONTINUATIONS, MODEL_BUFFETING_MODES, SUBDIVISIONS
 
 # Each subcommand reaches what it runs through ``app.check``, ``app.workflow``, ``app.html_report``
 # (loaded on first use, flutterlab/app/__init__.py) and ``flutterlab.buffeting``: ``flutterlab check``
@@ -87,7 +87,12 @@ def _buffeting_arguments(parser):
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--modes", metavar="FILE.json", help="modes sampled at deck nodes (data/modes/README.md)")
     group.add_argument("--section", metavar="FILE.json", help="a section model (data/modes/section_model.json)")
-    parser.add_argument("--derivatives", metavar="FILE.csv", required=True, help="flutter-derivative table")
+    group.add_argument("--model", metavar="FILE.json",
+                       help=f"a flutterlab finite-element model (data/README.md): its {MODEL_BUFFETING_MODES} lowest "
+                            "natural modes")
+    parser.add_argument("--derivatives", metavar="FILE.csv",
+                        help="flutter-derivative table (needed with --modes and --section; with --model it replaces "
+                             "the derivatives every deck names)")
     parser.add_argument("--wind", metavar="WIND.json", required=True,
                         help="turbulence, static coefficients (or a coefficient table) and admittance "
                              "(data/README.md, 'Wind JSON')")
@@ -112,7 +117,8 @@ def _buffeting_arguments(parser):
     parser.add_argument("--rho", type=float, metavar="KG_M3",
                         help=f"air density (default: the file's 'rho', else {AIR_DENSITY:g})")
     parser.add_argument("--damping", metavar="RATIO",
-                        help="modal damping ratio, or one per mode comma-separated (default: the file's, else 0)")
+                        help="modal damping ratio, or one per mode comma-separated (default: the file's, else 0; "
+                             "for a model: Rayleigh through modes 1 and 2, as its flutter analysis)")
     parser.add_argument("--U-ref", dest="U_ref", type=float, metavar="M_S",
                         help="reference wind speed of the design summary: flutter margin U_f / U_ref and the "
                              "speeds where each branch's damping crosses --thresholds")
@@ -262,16 +268,19 @@ def run_buffeting(args) -> int:
     _check_out(args)
     thresholds = _design_thresholds(args)
     workflow, buffeting = app.workflow, flutterlab.buffeting
-    inputs = workflow.read_inputs(modes_file=args.modes, section_file=args.section, derivatives_file=args.derivatives,
-                                  missing=args.missing, extrapolate=args.extrapolate)
+    inputs = workflow.read_inputs(modes_file=args.modes, section_file=args.section, model_file=args.model,
+                                  derivatives_file=args.derivatives, missing=args.missing, extrapolate=args.extrapolate,
+                                  n_modes=MODEL_BUFFETING_MODES)
     wind = workflow.read_wind_inputs(args.wind, args.coefficients, args.incidence, B=inputs.modes.B_ref)
     modes = workflow.buffeting_inputs(inputs, wind, args.continuation)
-    use, damping = workflow.parse_use(args.use, modes.labels), workflow.parse_damping(args.damping)
+    use = workflow.parse_use(args.use, modes.labels)
+    damping = workflow.modal_damping(inputs, modes, workflow.parse_damping(args.damping), use)
     result = buffeting.buffeting(modes, workflow.parse_speeds(args.speeds), wind=wind.turbulence,
                                  coefficients=wind.coefficients, admittance=args.admittance or wind.admittance,
                                  rho=args.rho, damping=damping, use=use, subdivisions=args.subdivisions)
-    print("\n".join(workflow.describe_inputs(inputs)))
-    if args.continuation == "quasi-steady":
+    print("\n".join(workflow.describe_inputs(inputs, modes=modes)))
+    if args.continuation == "quasi-steady" and any(not table.is_analytic for _, table, _ in
+                                                    workflow.derivative_tables(inputs)):
         print("beyond the table's largest reduced velocity: the quasi-steady derivatives of the static coefficients")
     print("\n".join(workflow.describe_buffeting(result, wind, args.nodes)))
     if args.U_ref is not None:

@@ -20,10 +20,10 @@ import numpy as np
 
 from .. import _validate
 from ..errors import AnalysisInputError, ModelError, ModeSelectionError, WindDataError
-from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, SUBDIVISIONS
+from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, MODEL_BUFFETING_MODES, SUBDIVISIONS
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
-from ..flutter.direct import direct
+from ..flutter.direct import direct, rayleigh_modal_ratios
 from ..flutter.multimode import multimode
 from ..flutter.onset import UNRESOLVED_ONSET
 from ..flutter.result import limiting_branch, partial_search
@@ -230,10 +230,7 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     if use is not None:
         raise AnalysisInputError("a mode selection applies to modes and section files, not to a direct analysis "
                                  "of a model (every DOF takes part)")
-    if isinstance(damping, list):
-        raise AnalysisInputError(f"damping {_value(damping)}: a model's damping is one ratio, the Rayleigh damping "
-                                 "through its first two natural modes (one ratio per mode applies to modes and "
-                                 "section files)")
+    _one_ratio(damping)
     context = {}
     for name, value in (("rho", rho), ("damping", damping)):
         context[name] = MODEL_DEFAULTS[name] if value is None else value
@@ -265,13 +262,16 @@ def _value(value) -> str:
     return ", ".join(_value(v) for v in value)
 
 
-def describe_inputs(inputs: Inputs, result=None) -> list[str]:
-    """Plain lines: what was read and which rho and damping were used."""
+def describe_inputs(inputs: Inputs, result=None, modes=None) -> list[str]:
+    """Plain lines: what was read and which rho and damping were used; ``modes``: the modes a modal analysis
+    of a model combined (else the model's is a direct analysis)."""
     lines = []
     if inputs.kind == "model":
         m = inputs.model
+        analysis = "direct analysis" if modes is None else \
+            f"its {len(modes)} lowest natural modes ({_labels(modes.labels)})"
         lines.append(f"model {inputs.path}: {len(m.nodes)} nodes, {len(m.elements)} elements, "
-                     f"{len(m.decks)} deck(s); direct analysis")
+                     f"{len(m.decks)} deck(s); {analysis}")
     else:
         what = "section model" if inputs.kind == "section" else "modes"
         lines.append(f"{what} {inputs.path}: {len(inputs.modes)} modes ({', '.join(inputs.modes.labels)}), "
@@ -579,21 +579,65 @@ def read_wind_inputs(wind_file, coefficients_file=None, incidence=0.0, B=None):
     return wind
 
 
-def buffeting_inputs(inputs: Inputs, wind, continuation="quasi-steady") -> object:
+def buffeting_inputs(inputs: Inputs, wind, continuation="quasi-steady", held=False) -> object:
     """The modes of ``inputs`` with the derivatives a buffeting run needs at every frequency.
 
     ``continuation="quasi-steady"``: beyond the table's largest reduced velocity (K below its range)
     every measured column continues as the quasi-steady derivatives of the wind's static coefficients
     (:meth:`FlutterDerivatives.extended_by`), the benchmark's practice; ``"none"``: the table's own
-    extrapolation rule (``--extrapolate``)."""
-    if inputs.kind == "model":
-        raise AnalysisInputError("flutterlab buffeting runs on modes (--modes) or a section model (--section), "
-                                 "not on a finite-element model")
+    extrapolation rule (``--extrapolate``).  ``held``: a table that refuses K beyond its range holds its
+    end values there instead (the report's rule at high K).  A finite-element model's modes are its
+    MODEL_BUFFETING_MODES lowest (:func:`model_modes`, unless ``inputs.modes`` has them), each deck's
+    derivatives treated so."""
     _validate.choice(continuation, CONTINUATIONS, "continuation", AnalysisInputError, "buffeting")
-    derivatives = inputs.derivatives
-    if continuation == "quasi-steady" and not derivatives.is_analytic:
-        derivatives = derivatives.extended_by(FlutterDerivatives.quasi_steady(wind.coefficients), ends="low_K")
-    return inputs.modes.with_derivatives(derivatives)
+    quasi_steady = FlutterDerivatives.quasi_steady(wind.coefficients) if continuation == "quasi-steady" else None
+
+    def extended(derivatives):
+        if derivatives.is_analytic:
+            return derivatives
+        if held and derivatives.extrapolate == "raise":
+            derivatives = derivatives.with_extrapolation("hold")
+        return derivatives if quasi_steady is None else derivatives.extended_by(quasi_steady, ends="low_K")
+
+    if inputs.kind == "model":
+        modes = model_modes(inputs)
+        return modes.with_derivatives([extended(term.derivatives) for term in modes.aero_terms()])
+    return inputs.modes.with_derivatives(extended(inputs.derivatives))
+
+
+def model_modes(inputs: Inputs):
+    """A finite-element model's MODEL_BUFFETING_MODES lowest natural modes (as many as it has DOFs with
+    mass) for a modal analysis: ``inputs.modes`` when they are those (the report reads fewer, to name them)."""
+    wanted = min(MODEL_BUFFETING_MODES, int((assemble(inputs.model).M.diagonal() > 0).sum()))
+    if inputs.modes is not None and len(inputs.modes) == wanted:
+        return inputs.modes
+    return modal(inputs.model, wanted)
+
+
+def modal_damping(inputs: Inputs, modes, damping, use=None):
+    """The damping of a modal analysis (buffeting, its design summary) of ``inputs``' ``modes`` (the
+    selection ``use`` of them): for a finite-element model the ratios of its direct analysis' Rayleigh
+    damping at their frequencies (:func:`flutterlab.flutter.direct.rayleigh_modal_ratios`: ``damping``,
+    default MODEL_DEFAULTS, met at the model's modes 1 and 2), so that its buffeting is damped as its
+    flutter analysis; else ``damping`` as given."""
+    if inputs.kind != "model":
+        return damping
+    _one_ratio(damping)
+    ratio = MODEL_DEFAULTS["damping"] if damping is None else damping
+    ratios = rayleigh_modal_ratios(ratio, modes, omega=modes.select(use).omega)
+    note = (f"damping: the Rayleigh damping of the model's flutter analysis, {_value(ratio)} at modes 1 and 2 "
+            f"({'default' if damping is None else 'caller'})")
+    if note not in inputs.notes:
+        inputs.notes.append(note)
+    return ratios
+
+
+def _one_ratio(damping):
+    """A model's damping is one ratio (its Rayleigh damping's, at modes 1 and 2)."""
+    if isinstance(damping, list):
+        raise AnalysisInputError(f"damping {_value(damping)}: a model's damping is one ratio, the Rayleigh damping "
+                                 "through its first two natural modes (one ratio per mode applies to modes and "
+                                 "section files)")
 
 
 def parse_speeds(values) -> np.ndarray:
@@ -659,7 +703,16 @@ def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
 
 def _one_if_equal(values):
     values = np.atleast_1d(np.asarray(values, dtype=float))
-    return float(values[0]) if np.all(values == values[0]) else values.tolist()
+    if np.allclose(values, values[0], rtol=1e-9, atol=0):  # a Rayleigh fit's anchors, equal to round-off
+        return float(values[0])
+    # a model's 30 Rayleigh ratios in full are a paragraph, not a line
+    return values.tolist() if values.size <= DAMPING_SHOWN else \
+        f"{values.min():.4g} to {values.max():.4g} over the {values.size} modes"
+
+
+def _labels(labels) -> str:
+    labels = list(labels)
+    return ", ".join(labels) if len(labels) <= DAMPING_SHOWN else ", ".join(labels[:DAMPING_SHOWN]) + ", ..."
 
 
 def write_buffeting_outputs(result, directory, nodes=None) -> list[Path]:
@@ -728,16 +781,14 @@ def buffeting_report(inputs: Inputs, wind_file, coefficients_file=None, incidenc
     from ..buffeting.design import THRESHOLDS
 
     thresholds = THRESHOLDS if thresholds is None else thresholds
-    B = inputs.modes.B_ref if inputs.modes is not None else None
-    wind = read_wind_inputs(wind_file, coefficients_file, incidence, B=B)
-    derivatives = inputs.derivatives
-    if derivatives is not None and not derivatives.is_analytic and derivatives.extrapolate == "raise":
-        # the response needs the derivatives at every frequency: beyond the table's largest K they are
-        # held, as `flutterlab buffeting` does by default (its smallest K continue by `continuation`)
-        inputs = dataclasses.replace(inputs, derivatives=derivatives.with_extrapolation("hold"))
-    modes = buffeting_inputs(inputs, wind, continuation)
-    use, damping = parse_use(use, modes.labels) if isinstance(use, str) else use, parse_damping(damping) if isinstance(
-        damping, str) else damping
+    if inputs.kind == "model":
+        inputs = dataclasses.replace(inputs, modes=model_modes(inputs))
+    wind = read_wind_inputs(wind_file, coefficients_file, incidence, B=inputs.modes.B_ref)
+    # the response needs the derivatives at every frequency: beyond the table's largest K they are held,
+    # as `flutterlab buffeting` does by default (its smallest K continue by `continuation`)
+    modes = buffeting_inputs(inputs, wind, continuation, held=True)
+    use = parse_use(use, modes.labels) if isinstance(use, str) else use
+    damping = modal_damping(inputs, modes, parse_damping(damping) if isinstance(damping, str) else damping, use)
     if speeds is None or (isinstance(speeds, str) and not speeds.strip()):
         top = multimode(modes, use=use, rho=rho, damping=damping)
         U_top = top.critical.U if top.critical is not None else top.U_searched[1]

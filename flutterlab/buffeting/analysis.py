@@ -194,6 +194,23 @@ def _frequency_grid(speeds, f_base, pk_table, natural_f, n_peak):
     return np.sort(grid, axis=1)
 
 
+#: A p-k damping ratio this small is none: round-off of an undamped mode's, not a flutter onset.
+UNDAMPED = 1e-9
+
+
+def check_damped(rows):
+    """An AnalysisInputError when a p-k root of ``rows`` (a table of :func:`flutterlab.in_wind`) has no
+    damping at all: a mode the wind does not damp (a pylon's, which moves no deck) without structural
+    damping, whose response is unbounded at every speed -- not a flutter onset."""
+    undamped = rows[rows["converged"] & (rows["damping_ratio"].abs() < UNDAMPED)]
+    if len(undamped):
+        r = undamped.iloc[0]
+        raise AnalysisInputError(
+            f"buffeting: at U = {r.U:g} m/s the branch of mode '{r['mode']}' has no damping (p-k damping ratio "
+            f"{r.damping_ratio:.2g}): its structural damping is zero and the wind does not damp it, so its "
+            f"response is unbounded; give a structural damping ratio (damping=..., --damping)")
+
+
 def _onset_check(modes, speeds, rho, xi, aero):
     """The p-k table over the speeds (and a grid up to the largest) and the error at or above flutter."""
     grid = np.union1d(np.linspace(speeds[-1] / N_PK_SPEEDS, speeds[-1], N_PK_SPEEDS), speeds)
@@ -208,6 +225,7 @@ def _onset_check(modes, speeds, rho, xi, aero):
     negative = at[at["damping_ratio"] <= 0]
     if len(negative):
         r = negative.iloc[0]
+        check_damped(negative)
         raise AnalysisInputError(f"buffeting: at U = {r.U:g} m/s the branch of mode '{r['mode']}' has damping "
                                  f"{r.damping_ratio:.3g} <= 0 (at or above its flutter onset)")
     return table, critical

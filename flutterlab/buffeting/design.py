@@ -25,6 +25,7 @@ from ..flutter import inputs
 from ..flutter.multimode import multimode
 from ..flutter.pk import in_wind, onset_table, searched
 from ..flutter.result import limiting_branch
+from .analysis import check_damped
 from .static import divergence_speed
 
 #: The default damping-ratio thresholds: zero (flutter or galloping) and 0.5 % of critical.
@@ -166,6 +167,7 @@ def stable_speeds(modes, U, coefficients, rho=None, damping=None, use=None, aero
     grid = np.union1d(np.linspace(U[-1] / n_speeds, U[-1], int(n_speeds)), U)
     table = in_wind(run.modes, grid, rho=run.rho, damping=run.xi, aero=run.aero)
     unstable = table[table["converged"] & (table["damping_ratio"] <= 0)]
+    check_damped(unstable)
     critical = table.attrs.get("critical")
     limits = [divergence_speed(run.modes, coefficients, run.rho)]
     if critical is not None:

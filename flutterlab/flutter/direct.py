@@ -287,6 +287,18 @@ class DirectProblem:
         return anchors, lam_p, shapes
 
 
+def rayleigh_modal_ratios(damping, modes, n_modes_for_damping=2, omega=None) -> np.ndarray:
+    r"""The damping ratios at the natural frequencies ``modes.omega`` (or at ``omega``, rad/s: a selection
+    of them) of the Rayleigh damping ``C = a_0 M + a_1 K_s`` that :func:`direct` builds from ``damping``
+    (one ratio, met at the model's natural modes 1 and ``n_modes_for_damping``, or the two pairs
+    ``(omega, xi)``): :math:`\xi_j = a_0 / (2\omega_j) + a_1 \omega_j / 2`.  A modal analysis of a model's
+    modes with these ratios is damped as the model's direct analysis is (the mass-normalized modes
+    diagonalize ``C``)."""
+    a0, a1 = _rayleigh(inputs.direct_damping(damping), n_modes_for_damping, modes)
+    omega = np.asarray(modes.omega if omega is None else omega, dtype=float)
+    return a0 / (2 * omega) + a1 * omega / 2
+
+
 def _rayleigh(damping, n_modes_for_damping, modes):
     if isinstance(damping, (tuple, list)) and len(damping) == 2 and all(np.ndim(p) == 1 for p in damping):
         return rayleigh_coefficients(damping)
