@@ -287,6 +287,14 @@ class DirectProblem:
         return anchors, lam_p, shapes
 
 
+def modal_ratios(rayleigh, omega) -> np.ndarray:
+    r"""The damping ratio at each natural frequency ``omega`` (rad/s) of Rayleigh damping
+    ``C = a_0 M + a_1 K_s``, ``rayleigh = (a_0, a_1)``: :math:`\xi = a_0 / (2\omega) + a_1 \omega / 2`."""
+    a0, a1 = rayleigh
+    omega = np.asarray(omega, dtype=float)
+    return a0 / (2 * omega) + a1 * omega / 2
+
+
 def rayleigh_modal_ratios(damping, modes, n_modes_for_damping=2, omega=None) -> np.ndarray:
     r"""The damping ratios at the natural frequencies ``modes.omega`` (or at ``omega``, rad/s: a selection
     of them) of the Rayleigh damping ``C = a_0 M + a_1 K_s`` that :func:`direct` builds from ``damping``
@@ -294,9 +302,8 @@ def rayleigh_modal_ratios(damping, modes, n_modes_for_damping=2, omega=None) -> 
     ``(omega, xi)``): :math:`\xi_j = a_0 / (2\omega_j) + a_1 \omega_j / 2`.  A modal analysis of a model's
     modes with these ratios is damped as the model's direct analysis is (the mass-normalized modes
     diagonalize ``C``)."""
-    a0, a1 = _rayleigh(inputs.direct_damping(damping), n_modes_for_damping, modes)
-    omega = np.asarray(modes.omega if omega is None else omega, dtype=float)
-    return a0 / (2 * omega) + a1 * omega / 2
+    return modal_ratios(_rayleigh(inputs.direct_damping(damping), n_modes_for_damping, modes),
+                        modes.omega if omega is None else omega)
 
 
 def _rayleigh(damping, n_modes_for_damping, modes):
@@ -346,7 +353,7 @@ def _problem(checked: DirectInputs, n_modes_for_damping, n_branches, solver):
     plausibility.check_modes(modes, rho, "direct")
     rayleigh = _rayleigh(checked.damping, n_modes_for_damping, modes)
     with np.errstate(divide="ignore"):
-        xi = rayleigh[0] / (2 * omega) + rayleigh[1] * omega / 2
+        xi = modal_ratios(rayleigh, omega)
     followed = np.flatnonzero(xi[:counted] < OVERDAMPED_RATIO)[:n_branches]
     if followed.size == 0:
         followed = np.array([0])
@@ -408,8 +415,7 @@ def direct(model, rho=AIR_DENSITY, damping=DAMPING_RATIO, K=None, aero="consiste
             pool.release()
     critical = out.critical
     participation = direct_participation(modes, problem.asm, None if critical is None else critical.vector)
-    a0, a1 = problem.rayleigh
     with np.errstate(divide="ignore"):
-        ratios = a0 / (2 * modes.omega) + a1 * modes.omega / 2
+        ratios = modal_ratios(problem.rayleigh, modes.omega)
     return reported(out, participation, "direct", checked.aero, problem,
                     modal_damping_table(modes.labels, modes.omega, ratios))

@@ -29,7 +29,7 @@ from ..defaults import AIR_DENSITY, DAMPING_RATIO
 from ..errors import AnalysisInputError
 from ..fem.modal import modal
 from . import inputs
-from .direct import rayleigh_coefficients
+from .direct import modal_ratios, rayleigh_coefficients
 from .pk import (LOST, NOT_CONVERGED, OUTSIDE, OVERDAMPED, PK_TOLERANCE, as_speeds, iteration_settings, _Branches,
                  _MeasuredRange, _run)
 
@@ -161,7 +161,7 @@ def in_wind_direct(model, U, rho=AIR_DENSITY, damping=DAMPING_RATIO, aero="consi
         count = min(max(n_branches, n_modes_for_damping if isinstance(n_modes_for_damping, int) else 2), massive)
         modes = modal(model, count)
         a0, a1 = _rayleigh_pairs(damping, n_modes_for_damping, modes.omega)
-        xi = a0 / (2 * modes.omega) + a1 * modes.omega / 2
+        xi = modal_ratios((a0, a1), modes.omega)
         pk = _DirectPK(asm, terms, rho, (a0, a1))
         branches = _Branches(modes.omega[:n_branches], xi[:n_branches], modes.shapes[:, :n_branches])
         return _run(pk, speeds, branches, list(modes.labels), tol, max_iter, "p-k direct", active)

@@ -28,7 +28,7 @@ import pandas as pd
 
 from ..derivatives import FlutterDerivatives
 from ..flutter import direct, multimode
-from ..flutter.direct import rayleigh_coefficients
+from ..flutter.direct import modal_ratios, rayleigh_coefficients
 from .comparison import COLUMNS, Table, compare, paper_table, table
 from .studies import combination_table, run_combinations
 
@@ -314,9 +314,7 @@ def lumped_against_consistent(modes, combinations, names, **options) -> pd.DataF
 def rayleigh_ratios(omega, anchors, damping) -> np.ndarray:
     r"""Modal damping ratios :math:`\xi(\omega) = a_0 / (2\omega) + a_1\omega / 2` of the Rayleigh damping
     that gives ``damping`` at both frequencies of ``anchors``."""
-    a0, a1 = rayleigh_coefficients([(anchors[0], damping), (anchors[1], damping)])
-    omega = np.asarray(omega, dtype=float)
-    return a0 / (2 * omega) + a1 * omega / 2
+    return modal_ratios(rayleigh_coefficients([(anchors[0], damping), (anchors[1], damping)]), omega)
 
 
 def direct_and_proxy(model, modes, K, rho, damping, n_branches, solver="sparse"):

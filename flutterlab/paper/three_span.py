@@ -38,7 +38,7 @@ from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
 from ..flutter import classical, direct, multimode
 from ..errors import AnalysisInputError
-from ..flutter.direct import rayleigh_coefficients
+from ..flutter.direct import modal_ratios, rayleigh_coefficients
 from ..flutter.inputs import deck_ranges, extrapolation_policy
 from ..modes import Modes
 from .comparison import Group, Table, Text, compare as compare_rows, paper_table, table
@@ -215,8 +215,7 @@ class ThreeSpan:
     @cached_property
     def rayleigh_xi(self) -> np.ndarray:
         """The damping ratio of every natural mode under :attr:`rayleigh`."""
-        a0, a1 = self.rayleigh
-        return a0 / (2 * self.modes.omega) + a1 * self.modes.omega / 2
+        return modal_ratios(self.rayleigh, self.modes.omega)
 
     def rayleigh_table(self, n=8) -> Table:
         a0, a1 = self.rayleigh
