@@ -83,6 +83,10 @@ CASES = {
         "07_sensitivity", {"derivatives_file": DATA / "quasi_steady_bluff_k.csv", "alternative_derivatives_file": "",
                            "three_span_file": "", "mc_samples": 20, "coefficient_of_variation": 0.01},
         ["sensitivity_elasticities.csv", "sensitivity_interpolation.csv"]),
+    "07 benchmark bridge and the asymmetric bridge as the third model, its measured derivatives": (
+        "07_sensitivity", {"alternative_derivatives_file": "", "cantilever_file": "", "mc_samples": 10,
+                           "three_span_file": REPOSITORY / "data" / "models" / "asymmetric_cable_stayed.json"},
+        ["sensitivity_elasticities.csv"]),
     "08 own 4-mode deck and section model, Kaimal wind with a coefficient table, Storebaelt perturbed (v)": (
         "08_buffeting", {"modes_file": DATA / "four_mode_deck.json", "section_file": DATA / "four_mode_section.json",
                          "derivatives_file": DATA / "storebaelt_perturbed_v.csv",
@@ -229,6 +233,27 @@ def _sensitivity_onsets(modes_file, derivative_files, rho, damping, bridge=None)
     return check
 
 
+def _asymmetric_in_notebook_07(results):
+    """Notebook 07's third model is the 30-mode analysis of the given model with 0.3 % Rayleigh damping at
+    modes 1 and 2, on notebook 03's 36 K from 0.25 to 4 within its deck's measured derivatives (the
+    asymmetric bridge's Storebaelt table ends at K = 1.26; the study stopped there on the paper's grid)."""
+    import numpy as np
+
+    from flutterlab.fem import modal, read_model
+    from flutterlab.flutter import multimode
+
+    model = read_model(REPOSITORY / "data" / "models" / "asymmetric_cable_stayed.json")
+    lo, hi = model.decks[0].derivatives.K_range
+    modes = modal(model, 30)
+    w1, w2 = modes.omega[:2]
+    a0, a1 = np.linalg.solve([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]], [0.003, 0.003])
+    expected = multimode(modes, rho=1.25, damping=a0 / (2 * modes.omega) + a1 * modes.omega / 2,
+                         K=np.geomspace(max(0.25, lo), min(4.0, hi), 36)).critical
+    table = pd.read_csv(results / "sensitivity_elasticities.csv")
+    rows = table[table["analysis"] == "asymmetric_cable_stayed, 30 modes"]
+    assert not rows.empty and rows["U_f"].to_numpy() == pytest.approx(expected.U, rel=1e-9)
+
+
 def _summary_of_one_table(results):
     """Notebook 99 on a directory holding one Table 1 (written by _table_1): its summary row, recomputed."""
     table = pd.read_csv(results / "table_1.csv")
@@ -309,6 +334,8 @@ NUMBERS = {
     "07 benchmark bridge, bluff deck (k) only, the cantilever kept, 1 % scatter": _sensitivity_onsets(
         REPOSITORY / "data" / "modes" / "full_bridge_modes.json", [DATA / "quasi_steady_bluff_k.csv"], 1.22, 0.003,
         bridge="IABSE"),
+    "07 benchmark bridge and the asymmetric bridge as the third model, its measured derivatives":
+        _asymmetric_in_notebook_07,
     "99 one result table only": _summary_of_one_table,
     "06 own 4-mode deck and section model, other derivatives: no benchmark step, nothing compared": _in_wind_of(
         DATA / "four_mode_deck.json", DATA / "storebaelt_perturbed_v.csv", 1.25, 0.003,

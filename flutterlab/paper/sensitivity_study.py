@@ -18,12 +18,13 @@ import numpy as np
 import pandas as pd
 
 from ..fem import modal, read_model
-from ..flutter.direct import rayleigh_coefficients
+from ..flutter.direct import rayleigh_modal_ratios
 from ..modes import Modes
 from ..sensitivity import NEGLECTED_BY_EIGHT, dropping, first_order_drop, leading, sensitivity
 from ..uncertainty import FlutterAnalysis, monte_carlo, read_csv_with_std
 from .sources import is_shipped
 from .studies import INTERPOLATION_SCHEMES, reinterpolated
+from .three_span import grid_range
 
 #: The shipped inputs of the study, by parameter (under data/), and the shipped values the remarks are about.
 SHIPPED_FILES = {"modes_file": "modes/full_bridge_modes.json", "derivatives_file": "derivatives/bb3_derivatives.csv",
@@ -37,7 +38,7 @@ SET_NAMES = {"derivatives/bb3_derivatives.csv": "BB3", "derivatives/storebaelt_d
 #: The cantilever (section 4.1.1: Theodorsen's forces, no structural damping) and the three-span bridge
 #: (notebook 03: Rayleigh damping 0.3 % through V-S-1 and T-S-1, its K grid).
 CANTILEVER = {"rho": 1.25, "damping": 0.0}
-THREE_SPAN = {"rho": 1.25, "damping": 0.003, "K": np.geomspace(0.25, 4.0, 36)}
+THREE_SPAN = {"rho": 1.25, "damping": 0.003, "n_K": 36}
 
 
 def comparison_inputs(**given):
@@ -75,15 +76,23 @@ def analyses(modes_file, sets, rho, damping, cantilever_file="", three_span_file
     bridge_set = {f"{bridge}, {name}": name for name in sets}
     if cantilever_file:
         cantilever = read_model(cantilever_file)
-        runs["cantilever, 2 modes"] = FlutterAnalysis(modal(cantilever, 2), **CANTILEVER)
-        runs["cantilever, direct"] = FlutterAnalysis(cantilever, **CANTILEVER)
+        name = _model_name(cantilever_file, "cantilever")
+        runs[f"{name}, 2 modes"] = FlutterAnalysis(modal(cantilever, 2), **CANTILEVER)
+        runs[f"{name}, direct"] = FlutterAnalysis(cantilever, **CANTILEVER)
     if three_span_file:
-        span = modal(read_model(three_span_file), three_span_modes)
-        xi = THREE_SPAN["damping"]
-        a0, a1 = rayleigh_coefficients([(span.omega[0], xi), (span.omega[1], xi)])
-        runs[f"three-span, {three_span_modes} modes"] = FlutterAnalysis(
-            span, rho=THREE_SPAN["rho"], damping=a0 / (2 * span.omega) + a1 * span.omega / 2, K=THREE_SPAN["K"])
+        model = read_model(three_span_file)
+        span = modal(model, three_span_modes)
+        # notebook 03's grid: the paper's ends within the model's measured derivatives (any model's deck)
+        K = np.geomspace(*grid_range(model), THREE_SPAN["n_K"])
+        runs[f"{_model_name(three_span_file, 'three-span')}, {three_span_modes} modes"] = FlutterAnalysis(
+            span, rho=THREE_SPAN["rho"], damping=rayleigh_modal_ratios(THREE_SPAN["damping"], span), K=K)
     return runs, bridge_set
+
+
+def _model_name(path, shipped_name) -> str:
+    """The shipped model of the parameter by the paper's name, any other by its file name."""
+    shipped = {"cantilever": SHIPPED_FILES["cantilever_file"], "three-span": SHIPPED_FILES["three_span_file"]}
+    return shipped_name if is_shipped(path, shipped[shipped_name]) else Path(path).stem
 
 
 def sensitivities(results):
