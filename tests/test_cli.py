@@ -13,12 +13,13 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from flutterlab.app.command import main
 from flutterlab.app.workflow import analyse, buffeting_inputs, read_inputs, verdict
 from flutterlab.buffeting import buffeting, design_summary
-from flutterlab.wind import read_wind
+from flutterlab.wind import StaticCoefficients, read_wind
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.flutter import direct, multimode
 from flutterlab.fem.io import read_model
@@ -123,6 +124,35 @@ def test_check_reads_each_kind_of_file(capsys):
     assert "section model, 3 modes" in out                 # the section file
     model = read_model(AIRFOIL)
     assert f"{len(model.nodes)} nodes" in out and "free DOFs" in out
+
+
+def test_check_reads_wind_files_and_coefficient_tables(tmp_path, capsys):
+    # the inputs of `flutterlab buffeting` were reported INVALID: "neither a model, a modes file nor a section model"
+    wind_2a, own_wind = DATA / "wind" / "iabse_tg31_2a_wind.json", DATA.parent / "tests" / "data" / "four_mode_wind.json"
+    table = own_wind.parent / "four_mode_coefficients.csv"
+    status, out, _ = run(["check", wind_2a, own_wind, table], capsys)
+    assert status == 0, out
+    assert "INVALID" not in out
+    for path in (wind_2a, own_wind):
+        wind = read_wind(path)
+        assert f"{path}: wind file, admittance {wind.admittance}" in out
+        assert f"static coefficients ({wind.coefficients.source}): B = {wind.coefficients.B:g} m" in out
+    assert "Cuy = 10, Cwy = 6.5, Cuz = 10, Cwz = 3" in out  # step 2a's coherence decays
+    # the table at 0 deg: its rows' values there (0 deg is a row), and 2 deg either side: what from_csv gives
+    coefficients = StaticCoefficients.from_csv(table, incidence=0.0)
+    rows = pd.read_csv(table, comment="#").set_index("incidence")
+    assert (coefficients.CD, coefficients.CL, coefficients.CM) == pytest.approx(tuple(rows.loc[0, ["CD", "CL", "CM"]]))
+    assert f"{table}: static-coefficient table (CD, CL, CM against incidence), {len(rows)} incidences from " \
+           f"{rows.index.min():g} to {rows.index.max():g} deg" in out
+    assert f"at 0 deg: CD = {coefficients.CD:.4g}, CL = {coefficients.CL:.4g}" in out
+    # and what is wrong, by file, line and column
+    bad_table, bad_wind = tmp_path / "bad.csv", tmp_path / "bad.json"
+    bad_table.write_text("incidence,CD,CL,CM\n-2,0.5,0.1,0.02\n0,abc,0.2,0.03\n")
+    bad_wind.write_text(json.dumps({"turbulence": {"Iu": 0.1, "Iv": 0.05}}))
+    status, out, _ = run(["check", bad_table, bad_wind], capsys)
+    assert status == 1
+    assert f"{bad_table}: INVALID: {bad_table}, line 3, column CD: 'abc' is not a number" in out
+    assert f"{bad_wind}: INVALID: turbulence: unknown key 'Iv'" in out
 
 
 def test_bad_input_exits_non_zero_with_the_message(tmp_path, capsys):

@@ -28,13 +28,17 @@ CSV_UNITS = {"K": "K (-)", "U": "U (m/s)", "sigma": "sigma (1/s)", "omega": "ome
 
 
 def check_file(path, missing="error", extrapolate="raise") -> list[str]:
-    """What a derivative table (.csv), a modes, section or model file (.json) holds, as plain lines
-    (a table read with ``missing`` and ``extrapolate`` as :meth:`FlutterDerivatives.from_csv`)."""
+    """What a derivative or static-coefficient table (.csv), a modes, section, model or wind file (.json)
+    holds, as plain lines (a derivative table read with ``missing`` and ``extrapolate`` as
+    :meth:`FlutterDerivatives.from_csv`)."""
     path = Path(path)
     if path.suffix.lower() == ".csv":
+        if "incidence" in _header(path):
+            return _check_coefficients(path)
         return _check_derivatives(path, missing, extrapolate)
     if path.suffix.lower() != ".json":
-        raise FlutterlabError(f"{path}: give a derivative table (.csv) or a modes, section or model file (.json)")
+        raise FlutterlabError(f"{path}: give a derivative or static-coefficient table (.csv) or a modes, section, "
+                              "model or wind file (.json)")
     data = _json_object(path)
     if data.get("format") == "flutterlab-model" or "nodes" in data or "elements" in data:
         return _check_model(path, missing, extrapolate)
@@ -42,8 +46,21 @@ def check_file(path, missing="error", extrapolate="raise") -> list[str]:
         return _check_modes(path, "modes")
     if "mass" in data or "omega" in data:
         return _check_modes(path, "section")
-    raise FlutterlabError(f"{path}: neither a model ('nodes', 'elements'), a modes file ('deck_nodes', 'modes') "
-                          "nor a section model ('mass', 'omega')")
+    if "turbulence" in data:
+        return _check_wind(path)
+    raise FlutterlabError(f"{path}: neither a model ('nodes', 'elements'), a modes file ('deck_nodes', 'modes'), "
+                          "a section model ('mass', 'omega') nor a wind file ('turbulence')")
+
+
+def _header(path) -> list[str]:
+    """The column names of a CSV table (its first line that is neither empty nor a comment), to tell a
+    static-coefficient table from a derivative table; [] where there is none (the reader says why)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return []
+    line = next((line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")), "")
+    return [cell.strip() for cell in line.split(",")]
 
 
 def _json_object(path) -> dict:
@@ -99,6 +116,41 @@ def _check_modes(path, kind) -> list[str]:
                  f"damping_ratio = {modes.damping_ratio if modes.damping_ratio is not None else '(not given: 0)'}")
     table = modes.table[["label", "omega", "f_Hz", "generalized_mass"]].rename(columns=CSV_UNITS)
     lines += ["  " + line for line in table.to_string(float_format=lambda v: f"{v:.5g}").splitlines()]
+    return lines
+
+
+def _check_wind(path) -> list[str]:
+    from ..wind import read_wind  # scipy.interpolate: only for a wind file
+
+    wind = read_wind(path)
+    t = wind.turbulence
+    lines = [f"{path}: wind file, admittance {wind.admittance}", f"  turbulence: {t.summary()}",
+             "  coherence decays: " + (f"Cuy = {t.Cuy:g}, Cwy = {t.Cwy:g}, Cuz = {t.Cuz:g}, Cwz = {t.Cwz:g}"
+                                       if any((t.Cuy, t.Cwy, t.Cuz, t.Cwz)) else
+                                       "none (the gusts fully coherent along the deck, as on a section)")]
+    if wind.coefficients is None:
+        lines.append("  static coefficients: none (flutterlab buffeting then needs --coefficients TABLE.csv)")
+    else:
+        lines.append(f"  static coefficients ({wind.coefficients.source}): {wind.coefficients.summary()}")
+    return lines
+
+
+def _check_coefficients(path) -> list[str]:
+    from ..wind.coefficients import read_coefficient_table  # scipy.interpolate: only for such a table
+
+    table = read_coefficient_table(path)
+    alpha = table.incidence
+    lines = [f"{path}: static-coefficient table (CD, CL, CM against incidence), {alpha.size} incidences from "
+             f"{alpha[0]:g} to {alpha[-1]:g} deg"]
+    size = [f"{name} = {getattr(table, name):g} m" for name in ("B", "D") if getattr(table, name) is not None]
+    absent = [name for name in ("B", "D") if getattr(table, name) is None]
+    lines.append(f"  deck: {', '.join(size) or 'no width or depth'}"
+                 + (f" ({' and '.join(absent)} not in the file: a wind file's coefficients entry gives them)"
+                    if absent else ""))
+    if alpha[0] <= 0 <= alpha[-1]:
+        (CD, CL, CM), (dCD, dCL, dCM) = table.interpolated(0.0)
+        lines.append(f"  at 0 deg: CD = {CD:.4g}, CL = {CL:.4g}, CM = {CM:.4g}, dCD = {dCD:.4g}, dCL = {dCL:.4g}, "
+                     f"dCM = {dCM:.4g} per rad")
     return lines
 
 

@@ -203,7 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     check = command("check", "read input files and say what they hold, or what is wrong",
                     "flutterlab check data/derivatives/bb3_derivatives.csv data/modes/full_bridge_modes.json")
-    check.add_argument("files", nargs="+", metavar="FILE", help="derivative table (.csv), modes, section or model (.json)")
+    check.add_argument("files", nargs="+", metavar="FILE", help="derivative or static-coefficient table (.csv), modes, section, model or wind file (.json)")
     _derivative_arguments(check)
     check.set_defaults(run=run_check)
     return parser

@@ -669,16 +669,12 @@ def nodes_shown(result, nodes=None) -> list:
 def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
     """Plain lines: the wind, the RMS response at the chosen nodes per speed (not with ``rms=False``: the
     report shows it as a table), the convergence."""
-    t = wind.turbulence
     c = wind.coefficients
-    constants = f" (Au = {t.Au:g}, Aw = {t.Aw:g})" if t.spectrum == "kaimal" else ""
-    lines = [f"wind {wind.path}: Iu = {t.Iu:g}, Iw = {t.Iw:g}, Lux = {t.Lux:g} m, Lwx = {t.Lwx:g} m, {t.spectrum} "
-             f"spectra{constants}, admittance {result.inputs['admittance']}" + (
+    lines = [f"wind {wind.path}: {wind.turbulence.summary()}, admittance {result.inputs['admittance']}" + (
                  (f", coherence on {result.inputs['subdivisions']} sub-intervals between deck nodes"
                   if result.inputs["subdivisions"] > 1 else ", coherence at the deck nodes only")
                  if len(result.nodes) > 1 and "subdivisions" in result.inputs else ""),
-             f"static coefficients ({c.source or 'wind file'}): B = {c.B:g} m, D = {c.D:g} m, CD = {c.CD:.4g}, "
-             f"CL = {c.CL:.4g}, CM = {c.CM:.4g}, dCD = {c.dCD:.4g}, dCL = {c.dCL:.4g}, dCM = {c.dCM:.4g} per rad",
+             f"static coefficients ({c.source or 'wind file'}): {c.summary()}",
              f"air density rho = {_value(result.inputs['rho'])} kg/m^3 ({result.inputs.get('rho_source', '-')}), "
              f"damping ratio = {_value(_one_if_equal(result.inputs['damping']))} "
              f"({result.inputs.get('damping_source', '-')})"]

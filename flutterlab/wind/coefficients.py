@@ -13,6 +13,7 @@ import csv
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
@@ -64,6 +65,11 @@ class StaticCoefficients:
             raise WindDataError(f"{where}: CD = {self.CD:g} is negative; a drag coefficient (wind-tunnel axes: "
                                 f"along the mean wind) is positive: check its sign")
 
+    def summary(self) -> str:
+        """One line: the deck's width and depth, the coefficients and their slopes (wind-tunnel convention)."""
+        return (f"B = {self.B:g} m, D = {self.D:g} m, CD = {self.CD:.4g}, CL = {self.CL:.4g}, CM = {self.CM:.4g}, "
+                f"dCD = {self.dCD:.4g}, dCL = {self.dCL:.4g}, dCM = {self.dCM:.4g} per rad")
+
     # -- in Eq. (1)'s axes --------------------------------------------------------------------
     def eq1(self):
         """``(c, dc)``: (c_L, c_D, c_M) and their slopes in Eq. (1)'s axes, referenced to B (and B^2)."""
@@ -104,63 +110,93 @@ class StaticCoefficients:
         with 2 or 3 points), slopes from its derivative, per radian.  An incidence outside the
         table is an error (no extrapolation).
         """
-        source, text = _validate.read_text(path, "StaticCoefficients.from_csv", WindDataError)
-        given = {"B": B, "D": D}
-        header, rows = None, []
-        for number, line in enumerate(text.splitlines(), start=1):
-            stripped = line.strip()
-            if not stripped:
-                continue
-            if stripped.startswith("#"):
-                match = _HEADER_NUMBER.match(stripped)
-                if match and given[match.group(1)] is None:
-                    given[match.group(1)] = _parse(match.group(2), source, f"line {number}", match.group(1))
-                continue
-            cells = [cell.strip() for cell in next(csv.reader([line]))]
-            if header is None:
-                header = (number, cells)
-            else:
-                rows.append((number, cells))
-        if header is None:
-            raise WindDataError(f"{source}: empty file (no header line, no data)")
-        line, names = header
-        for position, name in enumerate(names, start=1):
-            if name not in TABLE_COLUMNS:
-                raise WindDataError(f"{source}, line {line}, column {position}: unknown column {name!r}; the "
-                                    f"columns are {', '.join(TABLE_COLUMNS)} (incidence in degrees)")
-        missing = [c for c in TABLE_COLUMNS if c not in names]
-        if missing:
-            raise WindDataError(f"{source}, line {line}: missing column(s) {', '.join(missing)}")
-        if len(rows) < 2:
-            raise WindDataError(f"{source}: {len(rows)} data row(s); slopes need at least 2")
-        table = np.empty((len(rows), len(TABLE_COLUMNS)))
-        for i, (number, cells) in enumerate(rows):
-            if len(cells) != len(names):
-                raise WindDataError(f"{source}, line {number}: {len(cells)} cells for {len(names)} columns")
-            for j, column in enumerate(TABLE_COLUMNS):
-                table[i, j] = _parse(cells[names.index(column)], source, f"line {number}", column)
-        alpha = table[:, 0]
-        negative = np.flatnonzero(table[:, 1] < 0)
-        if negative.size:
-            raise WindDataError(f"{source}, line {rows[negative[0]][0]}, column CD: {table[negative[0], 1]:g} is "
-                                f"negative; a drag coefficient (along the mean wind) is positive: check its sign")
-        step = np.flatnonzero(np.diff(alpha) <= 0)
-        if step.size:
-            raise WindDataError(f"{source}, line {rows[step[0] + 1][0]}, column incidence: {alpha[step[0] + 1]:g} "
-                                f"does not increase (previous row {alpha[step[0]]:g})")
-        for name in ("B", "D"):
-            if given[name] is None:
-                raise WindDataError(f"{source}: no deck {'width B' if name == 'B' else 'depth D'}: pass "
-                                    f"{name}= or write '# {name} = ...' in the file")
+        return read_coefficient_table(path, B=B, D=D).at(incidence)
+
+
+@dataclass(frozen=True)
+class CoefficientTable:
+    """A table of static coefficients against incidence as read (:func:`read_coefficient_table`):
+    ``incidence`` (n,) degrees, increasing; ``values`` (n, 3) CD, CL, CM (wind-tunnel convention);
+    the deck's ``B`` and ``D`` (m) where the file or the caller gives them, else None."""
+
+    source: str
+    incidence: np.ndarray
+    values: np.ndarray
+    B: Optional[float]
+    D: Optional[float]
+
+    def interpolated(self, incidence):
+        """``(values, slopes)`` (3,) of CD, CL, CM at ``incidence`` (degrees): a cubic spline through the
+        rows (linear with 2 or 3), its slopes per radian; an incidence outside the table is an error."""
         at = _validate.number(incidence, "incidence", "StaticCoefficients.from_csv", WindDataError, limit=90)
+        alpha = self.incidence
         if not alpha[0] <= at <= alpha[-1]:
-            raise WindDataError(f"{source}: incidence {at:g} deg is outside the table ({alpha[0]:g} to "
+            raise WindDataError(f"{self.source}: incidence {at:g} deg is outside the table ({alpha[0]:g} to "
                                 f"{alpha[-1]:g} deg, column incidence); no extrapolation")
-        spline = make_interp_spline(alpha, table[:, 1:], k=3 if len(rows) >= 4 else 1)
-        values = spline(at)
-        slopes = spline.derivative()(at) * 180.0 / np.pi  # per degree -> per radian
-        return cls(B=given["B"], D=given["D"], CD=values[0], CL=values[1], CM=values[2], dCD=slopes[0],
-                   dCL=slopes[1], dCM=slopes[2], incidence=at, source=f"{source} at {at:g} deg")
+        spline = make_interp_spline(alpha, self.values, k=3 if len(alpha) >= 4 else 1)
+        return spline(at), spline.derivative()(at) * 180.0 / np.pi  # per degree -> per radian
+
+    def at(self, incidence=0.0) -> StaticCoefficients:
+        """The :class:`StaticCoefficients` at ``incidence`` (degrees)."""
+        for name in ("B", "D"):
+            if getattr(self, name) is None:
+                raise WindDataError(f"{self.source}: no deck {'width B' if name == 'B' else 'depth D'}: pass "
+                                    f"{name}= or write '# {name} = ...' in the file")
+        values, slopes = self.interpolated(incidence)
+        at = float(incidence)
+        return StaticCoefficients(B=self.B, D=self.D, CD=values[0], CL=values[1], CM=values[2], dCD=slopes[0],
+                                  dCL=slopes[1], dCM=slopes[2], incidence=at, source=f"{self.source} at {at:g} deg")
+
+
+def read_coefficient_table(path, B=None, D=None) -> CoefficientTable:
+    """The CSV table of static coefficients at ``path`` (:meth:`StaticCoefficients.from_csv`'s format), every
+    cell checked: errors name the file, line and column.  ``B``, ``D``: the deck's width and depth, in place
+    of the file's ``# B = ...`` and ``# D = ...`` lines."""
+    source, text = _validate.read_text(path, "StaticCoefficients.from_csv", WindDataError)
+    given = {"B": B, "D": D}
+    header, rows = None, []
+    for number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if stripped.startswith("#"):
+            match = _HEADER_NUMBER.match(stripped)
+            if match and given[match.group(1)] is None:
+                given[match.group(1)] = _parse(match.group(2), source, f"line {number}", match.group(1))
+            continue
+        cells = [cell.strip() for cell in next(csv.reader([line]))]
+        if header is None:
+            header = (number, cells)
+        else:
+            rows.append((number, cells))
+    if header is None:
+        raise WindDataError(f"{source}: empty file (no header line, no data)")
+    line, names = header
+    for position, name in enumerate(names, start=1):
+        if name not in TABLE_COLUMNS:
+            raise WindDataError(f"{source}, line {line}, column {position}: unknown column {name!r}; the "
+                                f"columns are {', '.join(TABLE_COLUMNS)} (incidence in degrees)")
+    missing = [c for c in TABLE_COLUMNS if c not in names]
+    if missing:
+        raise WindDataError(f"{source}, line {line}: missing column(s) {', '.join(missing)}")
+    if len(rows) < 2:
+        raise WindDataError(f"{source}: {len(rows)} data row(s); slopes need at least 2")
+    table = np.empty((len(rows), len(TABLE_COLUMNS)))
+    for i, (number, cells) in enumerate(rows):
+        if len(cells) != len(names):
+            raise WindDataError(f"{source}, line {number}: {len(cells)} cells for {len(names)} columns")
+        for j, column in enumerate(TABLE_COLUMNS):
+            table[i, j] = _parse(cells[names.index(column)], source, f"line {number}", column)
+    alpha = table[:, 0]
+    negative = np.flatnonzero(table[:, 1] < 0)
+    if negative.size:
+        raise WindDataError(f"{source}, line {rows[negative[0]][0]}, column CD: {table[negative[0], 1]:g} is "
+                            f"negative; a drag coefficient (along the mean wind) is positive: check its sign")
+    step = np.flatnonzero(np.diff(alpha) <= 0)
+    if step.size:
+        raise WindDataError(f"{source}, line {rows[step[0] + 1][0]}, column incidence: {alpha[step[0] + 1]:g} "
+                            f"does not increase (previous row {alpha[step[0]]:g})")
+    return CoefficientTable(source, alpha, table[:, 1:], given["B"], given["D"])
 
 
 def _parse(cell, source, line, column) -> float:

@@ -62,6 +62,12 @@ class Turbulence:
         if self.cross_spectrum is not None and not callable(self.cross_spectrum):
             raise WindDataError(f"{where}: cross_spectrum must be a callable S_uw(f, U)")
 
+    def summary(self) -> str:
+        """One line: the intensities, length scales and spectra (Kaimal's constants where they apply)."""
+        constants = f" (Au = {self.Au:g}, Aw = {self.Aw:g})" if self.spectrum == "kaimal" else ""
+        return (f"Iu = {self.Iu:g}, Iw = {self.Iw:g}, Lux = {self.Lux:g} m, Lwx = {self.Lwx:g} m, "
+                f"{self.spectrum} spectra{constants}")
+
     def sigma(self, U):
         """``(sigma_u, sigma_w)`` at the mean speeds ``U`` (m/s)."""
         U = np.asarray(U, dtype=float)
