@@ -555,6 +555,11 @@ def test_the_caveat_takes_each_decks_width():
     inputs = Inputs("model", DATA, model=SimpleNamespace(decks=decks))
     assert [(source, scale) for source, _, scale in derivative_tables(inputs)] == \
         [("main.csv", 1.0), ("main.csv", 2.0), ("theodorsen", 1.0)]
+    # two decks that name one source (read once each, two objects) of one width: one table
+    twins = [SimpleNamespace(B=20.0, derivatives=FlutterDerivatives.theodorsen(), source="theodorsen", name=name)
+             for name in ("east", "west")]
+    assert [(source, scale) for source, _, scale in derivative_tables(
+        Inputs("model", DATA, model=SimpleNamespace(decks=twins)))] == [("theodorsen", 1.0)]
     at = lambda K: SimpleNamespace(critical=SimpleNamespace(K=K))  # noqa: E731
     assert extrapolated_at_critical(inputs, at(3 * lo)) is None  # within both decks' ranges (lo..hi, 2lo..2hi)
     caveat = extrapolated_at_critical(inputs, at(1.1 * hi))  # beyond the main deck's, within the approach's

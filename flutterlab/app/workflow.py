@@ -313,7 +313,8 @@ def derivative_tables(inputs: Inputs) -> list[tuple[str, object, float]]:
     B_ref = inputs.model.decks[0].B
     seen, tables = set(), []
     for deck in decks:
-        key = (id(deck.derivatives), deck.B)
+        # decks that name one file (or "theodorsen") hold one table each, read alike: list it once
+        key = (deck.source or id(deck.derivatives), deck.B)
         if key not in seen:
             seen.add(key)
             tables.append((deck.source or deck.name or "deck", deck.derivatives, B_ref / deck.B))
