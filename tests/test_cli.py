@@ -287,20 +287,24 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     assert (tmp_path / "tables" / "rms.csv").exists()
 
 
-def test_a_models_report_explains_no_p_k_table_it_does_not_show(tmp_path, capsys):
-    """A finite-element model's report has no in-wind table: it says so in a sentence, without the
-    paragraphs that explain how that table reads."""
+def test_a_models_report_shows_the_p_k_of_its_lowest_modes(tmp_path, capsys):
+    """A finite-element model's in-wind table is the p-k of its 30 lowest modes (it said "not part of this
+    report"): its onset is the direct analysis' to the truncation, which for the 48-DOF airfoil is nothing."""
     page = tmp_path / "report.html"
     status, _, err = run(["report", "--quiet", "--model", AIRFOIL, "-o", page], capsys)
     assert status == 0, err
     html = page.read_text(encoding="utf-8")
     section = html[html.index("In-wind response"):html.index("Buffeting response")]
-    assert "The in-wind (p-k) analysis of a finite-element model is not part of this report." in section
-    assert "outside the table" not in section and "Scanlan" not in section and "<pre" not in section
-    # the participation lists the modes of a mass-weighted share of at least 1e-3 and counts the others (their
-    # phases are round-off's): the direct analysis' own participation, with the command's defaults
+    assert "not part of this report" not in section and "Scanlan" in section
+    assert "the p-k combines its 30 lowest natural modes, each with the damping ratio of its Rayleigh damping" \
+        in section
     from flutterlab.app import workflow
 
+    onset = direct(read_model(AIRFOIL), **workflow.MODEL_DEFAULTS).critical
+    pk = float(re.search(r"p-k: flutter at U = ([0-9.]+) m/s", section).group(1))
+    assert pk == pytest.approx(onset.U, rel=1e-5)  # printed to 6 digits
+    # the participation lists the modes of a mass-weighted share of at least 1e-3 and counts the others (their
+    # phases are round-off's): the direct analysis' own participation, with the command's defaults
     share = direct(read_model(AIRFOIL), **workflow.MODEL_DEFAULTS).participation["mass_weighted"]
     left = int((share < 1e-3).sum())
     assert left > 0 and (share >= 1e-3).sum() >= 2

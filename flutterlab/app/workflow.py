@@ -494,6 +494,24 @@ PK_AND_K_SWEEP = (
     "the trend.")
 
 
+#: What the report's p-k of a finite-element model is (after PK_AND_K_SWEEP).
+MODEL_PK = (
+    f"For a finite-element model the p-k combines its {MODEL_BUFFETING_MODES} lowest natural modes, each with the "
+    "damping ratio of its Rayleigh damping, while the K sweep solves every DOF: their onsets differ also by what "
+    "those modes leave out (`in_wind_direct` follows the full model, at the cost of many full-order eigen-solves).")
+
+
+def in_wind_modes(inputs: Inputs, result):
+    """``(modes, damping)`` of the report's p-k analysis of ``inputs`` beside the flutter analysis ``result``:
+    the modes or section read and ``result``'s damping; for a finite-element model its
+    MODEL_BUFFETING_MODES lowest modes (:func:`model_modes`) with the ratios of its Rayleigh damping
+    (:func:`modal_damping`), as its buffeting."""
+    if inputs.kind != "model":
+        return inputs.modes, result.inputs["damping"]
+    modes = model_modes(inputs)
+    return modes, modal_damping(inputs, modes, result.inputs["damping"])
+
+
 def in_wind_summary(table, result=None):
     """Per p-k branch (:func:`flutterlab.flutter.pk.searched`): the speeds at which it has a p-k root
     and how many roots had each outcome; with a K sweep ``result``, where the two damping ratios
