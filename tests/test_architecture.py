@@ -36,9 +36,11 @@ LAZY_ALLOWED = ("matplotlib", "tqdm", "distributed", "dask", "papermill", "nbcon
 #: DataFrame views: `flutterlab check table.csv` reads a table without them, which made its start
 #: about four times faster (issue 22; tests/test_cli.py checks what that command imports).  In the
 #: command's workflow, the buffeting run's modules (and through them scipy.interpolate), which
-#: `flutterlab flutter` does not use (issue 23; tests/test_cli.py checks that command's imports too).
+#: `flutterlab flutter` does not use (issue 23; tests/test_cli.py checks that command's imports too).  In
+#: `flutterlab check`, the wind readers (scipy.interpolate), for a wind file or a coefficient table only.
 LAZY_FOR_FAST_START = {"flutterlab.derivatives": ("pandas", "scipy.interpolate", "scipy.special"),
-                       "flutterlab.app.workflow": ("flutterlab.buffeting", "flutterlab.wind", "flutterlab.flutter.pk")}
+                       "flutterlab.app.workflow": ("flutterlab.buffeting", "flutterlab.wind", "flutterlab.flutter.pk"),
+                       "flutterlab.app.check": ("flutterlab.wind",)}
 ARCHITECTURE = ROOT / "ARCHITECTURE.md"
 #: Where users read module names: each name there must exist (and not be a forwarded old one).
 DOCUMENTS = [ARCHITECTURE, ROOT / "README.md", *sorted((ROOT / "book").glob("*.md")), ROOT / "data" / "README.md"]
