@@ -157,6 +157,30 @@ def test_a_model_combines_its_lowest_modes_damped_as_its_flutter_analysis(tmp_pa
     assert "quasi-steady derivatives" not in out
 
 
+def _edited_model(tmp_path, edit):
+    data = json.loads(THREE_SPAN.read_text())
+    edit(data)
+    path = tmp_path / "bridge.json"
+    path.write_text(json.dumps(data))
+    return path
+
+
+@pytest.mark.parametrize("edit, words", [
+    # a deck may leave its derivatives out for its natural modes only
+    (lambda d: d["decks"]["deck"].pop("derivatives"), ["deck 'deck' has no flutter derivatives"]),
+    # found in assembling the model: the file is named, as `flutterlab flutter --model` names it
+    (lambda d: d["supports"].clear(), ["mechanism"]),
+])
+def test_a_models_mistakes_name_its_file(tmp_path, capsys, edit, words):
+    path = _edited_model(tmp_path, edit)
+    status, out, err = run(["buffeting", "--model", path, "--wind", _wind_on(tmp_path, 18.0, 2.5), "-U", 10,
+                            "--damping", 0.005], capsys)
+    assert status == 1 and "Traceback" not in err and out == ""
+    assert err.startswith(f"flutterlab buffeting: error: {path}: ")
+    for word in words:
+        assert word in err, err
+
+
 @pytest.mark.parametrize("damping, words", [
     (None, ["has no damping", "its structural damping is zero and the wind does not damp it",
             "give a structural damping ratio"]),

@@ -13,6 +13,7 @@ else 1.25 kg/m^3 and 0; a finite-element model file carries neither.
 from __future__ import annotations
 
 import dataclasses
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, MODEL_BUFFETIN
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
 from ..flutter.direct import direct, rayleigh_modal_ratios
+from ..flutter.inputs import decks_have_derivatives
 from ..flutter.multimode import multimode
 from ..flutter.onset import UNRESOLVED_ONSET
 from ..flutter.result import limiting_branch, partial_search
@@ -179,8 +181,9 @@ def read_inputs(modes_file=None, section_file=None, model_file=None, derivatives
             model._changed()
             inputs.notes.append(f"the derivatives of {dpath} replace those the model's decks name")
         if n_modes:
-            massive = int((assemble(model).M.diagonal() > 0).sum())
-            inputs.modes = modal(model, min(n_modes, massive))
+            with _naming_the_file(path):
+                massive = int((assemble(model).M.diagonal() > 0).sum())
+                inputs.modes = modal(model, min(n_modes, massive))
         return inputs
     if derivatives is None:
         raise AnalysisInputError(f"{path}: a {kind} file needs a derivative table (--derivatives FILE.csv)")
@@ -213,6 +216,17 @@ def parse_cluster(cluster, workers, kind="model"):
     return cluster, None, f"the Dask scheduler at {cluster}"
 
 
+@contextmanager
+def _naming_the_file(path):
+    """A ModelError found in assembling a model (a mechanism, a deck's wind or axis) names its file."""
+    try:
+        yield
+    except ModelError as error:
+        if path is not None and str(path) not in str(error):
+            error.args = (f"{path}: {error}",)
+        raise
+
+
 def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 30, K=None, progress=True,
             cluster=None, workers=None):
     """The flutter analysis of ``inputs``: :func:`multimode` over ``use`` or, for a model, :func:`direct`;
@@ -235,13 +249,9 @@ def analyse(inputs: Inputs, use=None, rho=None, damping=None, n_branches: int = 
     for name, value in (("rho", rho), ("damping", damping)):
         context[name] = MODEL_DEFAULTS[name] if value is None else value
         context[f"{name}_source"] = "default" if value is None else "caller"
-    try:
+    with _naming_the_file(inputs.path):
         result = direct(inputs.model, rho=context["rho"], damping=context["damping"], n_branches=n_branches, K=K,
                         progress=progress, client=client, n_workers=n_workers)
-    except ModelError as error:  # found in assembling the model (a mechanism, a deck's wind): name its file
-        if inputs.path is not None and str(inputs.path) not in str(error):
-            error.args = (f"{inputs.path}: {error}",)
-        raise
     if where is not None:
         context["cluster"] = where
     result.inputs = context
@@ -627,10 +637,12 @@ def buffeting_inputs(inputs: Inputs, wind, continuation="quasi-steady", held=Fal
 def model_modes(inputs: Inputs):
     """A finite-element model's MODEL_BUFFETING_MODES lowest natural modes (as many as it has DOFs with
     mass) for a modal analysis: ``inputs.modes`` when they are those (the report reads fewer, to name them)."""
-    wanted = min(MODEL_BUFFETING_MODES, int((assemble(inputs.model).M.diagonal() > 0).sum()))
-    if inputs.modes is not None and len(inputs.modes) == wanted:
-        return inputs.modes
-    return modal(inputs.model, wanted)
+    with _naming_the_file(inputs.path):
+        decks_have_derivatives(inputs.model)  # a Deck may leave them out, for its natural modes only
+        wanted = min(MODEL_BUFFETING_MODES, int((assemble(inputs.model).M.diagonal() > 0).sum()))
+        if inputs.modes is not None and len(inputs.modes) == wanted:
+            return inputs.modes
+        return modal(inputs.model, wanted)
 
 
 def modal_damping(inputs: Inputs, modes, damping, use=None):

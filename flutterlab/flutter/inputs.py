@@ -72,7 +72,8 @@ def decks_have_derivatives(model) -> None:
         if getattr(deck, "derivatives", None) is None:
             name = f"deck {deck.name!r}" if getattr(deck, "name", None) else f"the deck of width {deck.B:g} m"
             raise ModelError(f"{name} has no flutter derivatives (derivatives=None, enough for modal analysis "
-                             f"only); give it a FlutterDerivatives, e.g. FlutterDerivatives.from_csv(path)")
+                             f"only); give it a FlutterDerivatives, e.g. FlutterDerivatives.from_csv(path) (in a "
+                             f"model file, the deck's \"derivatives\": a table's CSV file or \"theodorsen\")")
 
 
 def aero_kind(aero) -> str:
