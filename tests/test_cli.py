@@ -340,6 +340,11 @@ def test_report_on_bad_input_fails_before_a_kernel_starts(tmp_path, capsys):
                           "-o", tmp_path / "r.html"], capsys)
     assert status == 1 and "nothing.json" in err
     assert not (tmp_path / "r.html").exists()
+    # a deck node that the modes do not have: refused before the analysis and the buffeting, not after them
+    status, _, err = run(["report", "--quiet", "--modes", MODES, "--derivatives", BB3, "--wind",
+                          DATA / "wind" / "iabse_tg31_2a_wind.json", "--nodes", "999", "-o", tmp_path / "r.html"], capsys)
+    assert status == 1 and "--nodes: no deck node '999'" in err
+    assert "the report stopped in cell" not in err and not (tmp_path / "r.html").exists()
 
 
 # --- issue 24: the command's other paths, with the numbers they print ---------------------------------

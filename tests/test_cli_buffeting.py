@@ -227,5 +227,5 @@ def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     assert "Traceback" not in err
     for word in words:
         assert word in err, err
-    if {"--U-ref", "--factor", "--thresholds", "--use", "--subdivisions"} & set(change):
+    if {"--U-ref", "--factor", "--thresholds", "--use", "--subdivisions", "--nodes"} & set(change):
         assert out == ""  # the options are refused before the analysis runs, not after it printed its results

@@ -274,6 +274,7 @@ def run_buffeting(args) -> int:
     wind = workflow.read_wind_inputs(args.wind, args.coefficients, args.incidence, B=inputs.modes.B_ref)
     modes = workflow.buffeting_inputs(inputs, wind, args.continuation)
     use = workflow.parse_use(args.use, modes.labels)
+    workflow.check_nodes(modes, args.nodes)
     damping = workflow.modal_damping(inputs, modes, workflow.parse_damping(args.damping), use)
     result = buffeting.buffeting(modes, workflow.parse_speeds(args.speeds), wind=wind.turbulence,
                                  coefficients=wind.coefficients, admittance=args.admittance or wind.admittance,

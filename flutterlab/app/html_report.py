@@ -19,7 +19,7 @@ from ..defaults import SUBDIVISIONS
 from ..errors import FlutterlabError
 from .kernels import ThisPythonKernelManager
 from .notebook import execute
-from .workflow import parse_cluster, parse_K, parse_speeds, read_inputs, read_wind_inputs
+from .workflow import check_nodes, parse_cluster, parse_K, parse_speeds, read_inputs, read_wind_inputs
 
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "flutter_report.md"
 
@@ -96,6 +96,8 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
                          B=inputs.modes.B_ref if inputs.modes is not None else None)
         if speeds:
             parse_speeds(speeds.replace(",", " ").split())
+        if inputs.modes is not None:  # a model's deck nodes are known once its modes are, in the kernel
+            check_nodes(inputs.modes, nodes if isinstance(nodes, (list, tuple)) else [nodes] if nodes else None)
     output = Path(output).resolve()
     parameters = {"modes_file": modes_file or "", "section_file": section_file or "",
                   "model_file": model_file or "", "derivatives_file": derivatives_file or "",

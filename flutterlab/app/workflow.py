@@ -683,7 +683,19 @@ def nodes_shown(result, nodes=None) -> list:
     """The deck nodes to print: those asked for (checked), else the one nearest midspan."""
     if not nodes:
         return [result.nodes[result._station(None)]]
-    known = {str(n): n for n in result.nodes}
+    return _deck_nodes_asked(result.nodes, nodes)
+
+
+def check_nodes(modes, nodes) -> None:
+    """``--nodes`` among the deck nodes of ``modes`` (their stations' numbers where they name none, as the
+    buffeting result numbers them), before a buffeting run rather than after it."""
+    if nodes:
+        deck = modes.deck_shapes
+        _deck_nodes_asked(deck.node if deck.node is not None else np.arange(len(deck.s)), nodes)
+
+
+def _deck_nodes_asked(known_nodes, nodes) -> list:
+    known = {str(n): n for n in known_nodes}
     chosen = []
     for item in nodes:
         for text in str(item).split(","):
