@@ -22,6 +22,7 @@ from flutterlab.buffeting import buffeting, design_summary
 from flutterlab.wind import StaticCoefficients, read_wind
 from flutterlab.derivatives import FlutterDerivatives
 from flutterlab.flutter import direct, multimode
+from flutterlab.fem import modal
 from flutterlab.fem.io import read_model
 from flutterlab.modes import Modes
 
@@ -311,6 +312,24 @@ def test_a_models_report_shows_the_p_k_of_its_lowest_modes(tmp_path, capsys):
     table = html[html.index("Participation of the structural modes"):html.index("In-wind response")]
     assert table.count("<tr") == 1 + int((share >= 1e-3).sum())  # the header and one row per listed mode
     assert f"{left} more modes below 0.001 of the largest mass-weighted share" in table
+
+
+def test_a_models_p_k_and_buffeting_share_one_eigen_solve(tmp_path, monkeypatch):
+    """The report's in-wind section and its buffeting combine the same 30 modes of a model: computed once."""
+    from types import SimpleNamespace
+
+    from flutterlab.app import workflow
+
+    wind = json.loads((DATA / "wind" / "iabse_tg31_2a_wind.json").read_text())
+    wind["coefficients"].update(B=40.0, D=4.0)  # the airfoil's width
+    (tmp_path / "wind.json").write_text(json.dumps(wind))
+    solves = []
+    monkeypatch.setattr(workflow, "modal", lambda *a, **k: solves.append(a) or modal(*a, **k))
+    inputs = read_inputs(model_file=AIRFOIL, n_modes=12)  # as the report reads it, to name the modes
+    modes, damping = workflow.in_wind_modes(inputs, SimpleNamespace(inputs={"damping": 0.005}))
+    report = workflow.buffeting_report(inputs, tmp_path / "wind.json", speeds="20", damping=0.005)
+    assert len(modes) == 30 and len(solves) == 2  # the report's 12, then the 30 for both analyses
+    assert list(report.result.inputs["damping"]) == pytest.approx(list(damping), rel=1e-12)
 
 
 def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for_and_its_buffeting(tmp_path, capsys):

@@ -12,7 +12,6 @@ else 1.25 kg/m^3 and 0; a finite-element model file carries neither.
 
 from __future__ import annotations
 
-import dataclasses
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -70,6 +69,8 @@ class Inputs:
     modes: object = None          # Modes (for a model: its natural modes, names of the branches)
     model: object = None          # flutterlab.fem.Model for kind "model"
     notes: list = field(default_factory=list)
+    # a model's MODEL_BUFFETING_MODES lowest modes, computed once for its p-k and its buffeting (model_modes)
+    modal: object = field(default=None, repr=False)
 
 
 def parse_use(text, labels=None):
@@ -636,13 +637,15 @@ def buffeting_inputs(inputs: Inputs, wind, continuation="quasi-steady", held=Fal
 
 def model_modes(inputs: Inputs):
     """A finite-element model's MODEL_BUFFETING_MODES lowest natural modes (as many as it has DOFs with
-    mass) for a modal analysis: ``inputs.modes`` when they are those (the report reads fewer, to name them)."""
-    with _naming_the_file(inputs.path):
-        decks_have_derivatives(inputs.model)  # a Deck may leave them out, for its natural modes only
-        wanted = min(MODEL_BUFFETING_MODES, int((assemble(inputs.model).M.diagonal() > 0).sum()))
-        if inputs.modes is not None and len(inputs.modes) == wanted:
-            return inputs.modes
-        return modal(inputs.model, wanted)
+    mass) for a modal analysis: ``inputs.modes`` when they are those (the report reads fewer, to name them),
+    kept in ``inputs.modal``: the report's p-k and its buffeting share one eigen-solve."""
+    if inputs.modal is None:
+        with _naming_the_file(inputs.path):
+            decks_have_derivatives(inputs.model)  # a Deck may leave them out, for its natural modes only
+            wanted = min(MODEL_BUFFETING_MODES, int((assemble(inputs.model).M.diagonal() > 0).sum()))
+            inputs.modal = inputs.modes if inputs.modes is not None and len(inputs.modes) == wanted else \
+                modal(inputs.model, wanted)
+    return inputs.modal
 
 
 def modal_damping(inputs: Inputs, modes, damping, use=None):
@@ -820,9 +823,8 @@ def buffeting_report(inputs: Inputs, wind_file, coefficients_file=None, incidenc
     from ..buffeting.design import THRESHOLDS
 
     thresholds = THRESHOLDS if thresholds is None else thresholds
-    if inputs.kind == "model":
-        inputs = dataclasses.replace(inputs, modes=model_modes(inputs))
-    wind = read_wind_inputs(wind_file, coefficients_file, incidence, B=inputs.modes.B_ref)
+    B = (model_modes(inputs) if inputs.kind == "model" else inputs.modes).B_ref
+    wind = read_wind_inputs(wind_file, coefficients_file, incidence, B=B)
     # the response needs the derivatives at every frequency: beyond the table's largest K they are held,
     # as `flutterlab buffeting` does by default (its smallest K continue by `continuation`)
     modes = buffeting_inputs(inputs, wind, continuation, held=True)
