@@ -10,7 +10,8 @@
 * the quasi-steady limit: with quasi-steady derivatives, the self-excited stiffness at K -> 0 is the
   aerostatic stiffness of the static coefficients' slopes;
 * the divergence speed of a section against ``U_d = sqrt(2 k_alpha / (rho B^2 dCM))``;
-* invariance: the full bridge mirrored (x -> -x, nodes in reverse order) gives the mirrored RMS;
+* invariance: the full bridge mirrored (x -> -x, nodes in reverse order) gives the mirrored RMS, and a
+  cantilever laid along y, or at 30 degrees in plan, the RMS of one laid along x, at the same midspan;
 * the load's coherence integral on a uniform deck of length L against
   ``int int exp(-a |x - x'|) dx dx' = 2 (a L - 1 + exp(-a L)) / a^2``: the sub-station rule overestimates it
   (a sum of the kernel over stations h apart exceeds its integral) and converges at order 2 in h.
@@ -218,7 +219,7 @@ def test_coherence_interpolation_and_result_api(bridge_inputs):
         np.testing.assert_allclose(interpolated, exact, rtol=0, atol=1e-6 * np.abs(exact).max())
     result = flutterlab.buffeting(modes, np.linspace(15, 60, 10), wind=wind, coefficients=coefficients,
                                   admittance="davenport", rho=RHO, damping=0.003)
-    assert list(result.rms.columns) == ["U", "node", "x", "p", "h", "alpha"]
+    assert list(result.rms.columns) == ["U", "node", "x", "s", "p", "h", "alpha"]
     assert len(result.rms) == 10 * 71
     spectra = result.spectra(36)
     assert set(spectra.columns) == {"U", "f_Hz", "S_p", "S_h", "S_alpha"}
@@ -380,3 +381,55 @@ def test_rms_plot_of_a_deck_draws_it_along_the_span_with_the_legend_outside(brid
     assert not any(axis.get_legend() for axis in fig.axes)
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["20 m/s", "40 m/s"]
     plt.close(fig)
+
+
+def _cantilever_in_plan(angle_degrees):
+    """The paper's airfoil (8 elements, 200 m) clamped at the origin and laid at ``angle_degrees`` from x in
+    plan, the wind normal to it in plan: the same structure and flow, whatever the angle."""
+    from flutterlab.fem import Deck, Model, Section
+
+    a = np.radians(angle_degrees)
+    axis, wind = np.array([np.cos(a), np.sin(a), 0.0]), np.array([-np.sin(a), np.cos(a), 0.0])
+    E, G = 2.1e11, 8.1e10
+    section = Section(E=E, G=G, area=1.0, I_vertical=2.1e12 / E, I_lateral=1.8e14 / E, J=4.1e11 / G,
+                      mass=2.0e4, mass_inertia=5.44e6)
+    deck = Deck(40.0, FlutterDerivatives.theodorsen(), wind=tuple(wind), name="airfoil")
+    model = Model()
+    # exactly on the axis where it is a coordinate axis (cos 90 degrees is 6e-17, not 0)
+    nodes = [model.add_node(*np.round(s * axis, 9)) for s in np.linspace(0.0, 200.0, 9)]
+    for a_node, b_node in zip(nodes[:-1], nodes[1:]):
+        model.add_beam(a_node, b_node, section, up=(0.0, 0.0, 1.0), deck=deck)
+    model.fix(nodes[0], "all")
+    return model
+
+
+def test_a_deck_in_any_direction_in_plan_has_its_midspan_and_rms_where_one_along_x_has():
+    """A deck laid along y has x = 0 at every node: the midspan was chosen by x, so the default node
+    was the clamped root (RMS 0), and the RMS along the deck was drawn against x = 0.  The station along
+    the deck, s, is the deck's own coordinate: 0 to 200 m at the 9 nodes whatever the direction."""
+    import matplotlib.pyplot as plt
+
+    from flutterlab.app.workflow import nodes_shown
+    from flutterlab.fem import modal
+
+    coefficients = StaticCoefficients(B=40.0, D=4.0, CD=0.36, CL=-0.2, CM=0.12, dCD=0.0, dCL=4.2, dCM=1.2)
+    wind = Turbulence(Iu=0.1, Iw=0.05, Lux=200.0, Lwx=20.0, Cuy=10.0, Cwy=6.5, Cuz=10.0, Cwz=3.0)
+    results = {angle: flutterlab.buffeting(modal(_cantilever_in_plan(angle), 6), [20.0, 40.0], wind=wind,
+                                           coefficients=coefficients, rho=RHO, damping=0.005)
+               for angle in (0.0, 90.0, 30.0)}
+    stations = np.tile(np.linspace(0.0, 200.0, 9), 2)
+    along_x = results[0.0]
+    assert {angle: nodes_shown(result) for angle, result in results.items()} == \
+        {angle: [along_x.nodes[4]] for angle in results}  # the default node: s = 100 m
+    for angle, result in results.items():
+        np.testing.assert_allclose(result.rms["s"], stations, rtol=0, atol=1e-9)
+        midspan = result.at()
+        np.testing.assert_allclose(midspan["s"], 100.0)
+        assert (midspan["h"] > 0).all()
+        for dof in ("p", "h", "alpha"):
+            # the modes' shapes are ARPACK's, accurate to about 1e-8
+            np.testing.assert_allclose(midspan[dof], along_x.at()[dof], rtol=1e-6)
+        fig = result.plot()
+        assert all(np.allclose(axis.get_lines()[0].get_xdata(), stations[:9]) for axis in fig.axes[3:])
+        plt.close(fig)
+    np.testing.assert_allclose(results[90.0].rms["x"], 0.0, atol=1e-9)

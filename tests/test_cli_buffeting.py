@@ -2,6 +2,7 @@
 ends in a message naming the file and key (the analysis itself is tested against references in test_buffeting_*)."""
 
 import json
+from pathlib import Path
 import re
 
 import numpy as np
@@ -62,7 +63,7 @@ def test_full_bridge_prints_the_rms_at_the_chosen_nodes_and_writes_tables_and_pl
     assert f"coherence on {expected.inputs['subdivisions']} sub-intervals between deck nodes" in out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mean.csv", "rms.csv", "rms.png", "spectra.png"]
     table = pd.read_csv(tmp_path / "rms.csv")
-    assert list(table.columns) == ["U (m/s)", "node", "x (m)", "p (m)", "h (m)", "alpha (rad)"]
+    assert list(table.columns) == ["U (m/s)", "node", "x (m)", "s (m)", "p (m)", "h (m)", "alpha (rad)"]
     np.testing.assert_allclose(table["h (m)"], expected.rms["h"], rtol=1e-9)
     assert (tmp_path / "spectra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -71,7 +72,10 @@ def test_midspan_by_default_and_a_coefficient_table_replaces_the_wind_files(tmp_
     status, out, err = run(["buffeting", "--modes", FULL_BRIDGE_MODES, "--derivatives", BB3, "--wind", WIND_2A,
                             "-U", 30], capsys)
     assert status == 0, err
-    assert "at node 36 (x = 0 m)" in out and "node 26" not in out
+    # s, the length along the deck from its first node: the chords between the file's nodes 1 to 36
+    xyz = np.array([[n["x"], n["y"], n["z"]] for n in json.loads(Path(FULL_BRIDGE_MODES).read_text())["deck_nodes"]])
+    s_36 = np.linalg.norm(np.diff(xyz[:36], axis=0), axis=1).sum()
+    assert f"at node 36 (x = 0 m, s = {s_36:g} m along the deck)" in out and "node 26" not in out
     # a table linear in incidence through the benchmark's values at 0 deg: the same run
     c = read_wind(WIND_2A).coefficients
     table = tmp_path / "bb3.csv"

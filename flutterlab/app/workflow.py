@@ -582,7 +582,7 @@ def write_outputs(result, directory) -> list[Path]:
 # --- buffeting (issue 21): a wind file, the response at chosen nodes, the design summary ------------------
 
 #: Units of the buffeting tables' columns (rms.csv, mean.csv), in their headers.
-BUFFETING_UNITS = {"U": "U (m/s)", "node": "node", "x": "x (m)", "p": "p (m)", "h": "h (m)", "alpha": "alpha (rad)"}
+BUFFETING_UNITS = {"U": "U (m/s)", "node": "node", "x": "x (m)", "s": "s (m)", "p": "p (m)", "h": "h (m)", "alpha": "alpha (rad)"}
 
 
 def read_wind_inputs(wind_file, coefficients_file=None, incidence=0.0, B=None):
@@ -733,7 +733,8 @@ def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
         lines.extend(line.rstrip() for line in result.pk.attrs["message"].split("\n"))
     for node in nodes_shown(result, nodes) if rms else []:
         rows = result.rms[result.rms["node"] == node]
-        lines.append(f"RMS buffeting response at node {node} (x = {rows['x'].iloc[0]:g} m):")
+        lines.append(f"RMS buffeting response at node {node} (x = {rows['x'].iloc[0]:g} m, "
+                     f"s = {rows['s'].iloc[0]:g} m along the deck):")
         lines.append(f"  {'U (m/s)':>8}  {'p (m)':>10}  {'h (m)':>10}  {'alpha (rad)':>12}  {'alpha B/2 (m)':>13}")
         for row in rows.itertuples():
             lines.append(f"  {row.U:8.4g}  {row.p:10.4g}  {row.h:10.4g}  {row.alpha:12.4g}  "

@@ -20,10 +20,28 @@ def _integrate(f, S):
     return inner.sum(axis=1) + S[:, 0] * f[:, :1].reshape((f.shape[0],) + (1,) * (S.ndim - 2))
 
 
+def station_coordinates(deck):
+    """``(x, s)`` of the deck stations: the global x coordinate (s where the stations have no
+    positions), and s, the distance along the deck."""
+    s = np.asarray(deck.s, dtype=float)
+    return (np.asarray(deck.xyz, dtype=float)[:, 0] if deck.xyz is not None else s), s
+
+
+def midspan_station(s, decks) -> int:
+    """The station of the first deck nearest the middle of its length (by s, the distance along the
+    deck: a bridge laid along y, or at any angle in plan, has its midspan where one laid along x has)."""
+    decks = np.asarray(decks)
+    first = np.flatnonzero(decks == decks[0])
+    along = np.asarray(s, dtype=float)[first]
+    return int(first[np.argmin(np.abs(along - 0.5 * (along.min() + along.max())))])
+
+
 class BuffetingResult:
     """RMS (``.rms``), mean (``.mean``) and peak (``.peak()``) responses at every deck station and speed.
 
-    ``.rms``: DataFrame with one row per (U, node): ``U, node, x, p, h, alpha`` (m, m, rad);
+    ``.rms``: DataFrame with one row per (U, node): ``U, node, x, s, p, h, alpha`` (m, m, rad), where x is
+    the station's global x coordinate (s where the stations have no positions) and s its distance along
+    the deck -- the deck's own coordinate, whatever its direction in plan;
     ``.mean``: the same columns for the mean-wind static response; ``.spectra(node)``: the one-sided
     response PSD of each DOF (per Hz); ``.modal_rms``: the modal standard deviations;
     ``.convergence``: the largest relative change of an RMS when every other frequency is dropped;
@@ -40,7 +58,8 @@ class BuffetingResult:
         self.shapes = np.stack([deck.p, deck.h, deck.alpha], axis=1).astype(float)  # (n, 3, m)
         n = self.shapes.shape[0]
         self.nodes = np.asarray(deck.node) if deck.node is not None else np.arange(n)
-        self.x = np.asarray(deck.xyz)[:, 0] if deck.xyz is not None else np.asarray(deck.s, dtype=float)
+        self.x, self.s = station_coordinates(deck)
+        self._deck = np.asarray(deck.deck)
         S = modal_psd.real  # the variances need the real (co-spectral) part only
         self.modal_covariance = _integrate(frequencies, S)                                   # (N_U, m, m)
         self.modal_second_moment = _integrate(frequencies, (frequencies**2)[..., None, None] * S)
@@ -67,14 +86,14 @@ class BuffetingResult:
     def _frame(self, values):
         n_U, n = values.shape[0], values.shape[1]
         frame = pd.DataFrame({"U": np.repeat(self.speeds, n), "node": np.tile(self.nodes, n_U),
-                              "x": np.tile(self.x, n_U)})
+                              "x": np.tile(self.x, n_U), "s": np.tile(self.s, n_U)})
         for i, dof in enumerate(DOFS):
             frame[dof] = values[:, :, i].ravel()
         return frame
 
     def _station(self, node):
-        if node is None:  # midspan: the station nearest the middle of the deck
-            return int(np.argmin(np.abs(self.x - 0.5 * (self.x.min() + self.x.max()))))
+        if node is None:
+            return midspan_station(self.s, self._deck)
         match = np.flatnonzero(self.nodes == node)
         if match.size == 0:
             raise AnalysisInputError(f"buffeting result: no deck node {node!r}; nodes are {self.nodes[:5].tolist()}"
@@ -96,13 +115,13 @@ class BuffetingResult:
     def peak(self, duration=DEFAULT_DURATION) -> pd.DataFrame:
         """Expected extremes over ``duration`` s: ``mean +/- g sigma`` with Davenport's peak factor g.
 
-        Columns U, node, x and, per DOF, ``{dof}_max``, ``{dof}_min`` and the peak factor ``g_{dof}``.
+        Columns U, node, x, s and, per DOF, ``{dof}_max``, ``{dof}_min`` and the peak factor ``g_{dof}``.
         """
         with np.errstate(invalid="ignore", divide="ignore"):
             nu = np.sqrt(np.where(self._variance > 0, self._m2 / self._variance, 0.0))
         g = davenport_peak_factor(nu, duration)
         sigma = np.sqrt(np.maximum(self._variance, 0))
-        frame = self.rms[["U", "node", "x"]].copy()
+        frame = self.rms[["U", "node", "x", "s"]].copy()
         for i, dof in enumerate(DOFS):
             mean = self.mean[dof].to_numpy()
             frame[f"{dof}_max"] = mean + (g * sigma)[:, :, i].ravel()
@@ -111,10 +130,15 @@ class BuffetingResult:
         frame.attrs["duration"] = float(duration)
         return frame
 
+    def at(self, node=None) -> pd.DataFrame:
+        """The rows of :attr:`rms` at deck ``node`` (default: midspan, the station of the first deck nearest
+        the middle of its length), one per speed."""
+        return self.rms[self.rms["node"] == self.nodes[self._station(node)]].reset_index(drop=True)
+
     def plot(self, node=None):
         """RMS against U at ``node`` (default midspan) and, on a deck of more than one station, along
-        the deck at every U (the speeds' legend outside the panels); returns the Figure.  A section
-        model has one station, so only the first row."""
+        the deck (against s, one line per deck and speed) at every U (the speeds' legend outside the
+        panels); returns the Figure.  A section model has one station, so only the first row."""
         import matplotlib.pyplot as plt
 
         station = self._station(node)
@@ -128,8 +152,13 @@ class BuffetingResult:
             axes[0, i].set(xlabel="U (m/s)", ylabel=f"RMS {dof} ({units[dof]})", title=f"node {self.nodes[station]}")
             if along:
                 for U, rows in self.rms.groupby("U"):
-                    axes[1, i].plot(rows["x"], rows[dof], label=f"{U:g} m/s")
-                axes[1, i].set(xlabel="x (m)", ylabel=f"RMS {dof} ({units[dof]})", title="along the deck")
+                    line = None
+                    for deck in np.unique(self._deck):  # decks side by side each have their own s
+                        on = np.tile(self._deck, len(self.speeds))[rows.index] == deck
+                        line, = axes[1, i].plot(rows["s"][on], rows[dof][on], color=None if line is None else
+                                                line.get_color(), label=None if line is not None else f"{U:g} m/s")
+                axes[1, i].set(xlabel="s, along the deck (m)", ylabel=f"RMS {dof} ({units[dof]})",
+                               title="along the deck")
         if along:
             fig.legend(*axes[1, 0].get_legend_handles_labels(), loc="outside right lower", fontsize="small",
                        title="U")

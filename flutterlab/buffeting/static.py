@@ -40,6 +40,7 @@ from ..conventions import DERIVATIVE_NAMES
 from ..errors import AnalysisInputError
 from ..fem import Model, assemble
 from ..modes.quadrature import station_gram, strip_integral
+from .result import station_coordinates
 
 #: The displacement derivatives and the (force, motion) entry each weights in Eq. (1): rows L, D, M,
 #: columns h, p, alpha.
@@ -181,13 +182,13 @@ def _fe_mean(model, U, coefficients, rho):
 
 
 def mean_deck_response(structure, U, coefficients, rho) -> pd.DataFrame:
-    """The mean response at the deck stations: one row per (U, node) with ``U, node, x, p, h, alpha``
+    """The mean response at the deck stations: one row per (U, node) with ``U, node, x, s, p, h, alpha``
     (m, m, rad), of modes (their deck shapes) or of a finite-element model (its deck nodes)."""
     U = np.atleast_1d(np.asarray(U, dtype=float))
     if isinstance(structure, Model):
         asm, values = _fe_mean(structure, U, coefficients, rho)
         stations = asm.deck_stations()
-        nodes, x = stations["node"].to_numpy(), stations["x"].to_numpy()
+        nodes, x, s = stations["node"].to_numpy(), stations["x"].to_numpy(), stations["s"].to_numpy()
         full = asm.expand(values.T)                                         # (6 n_nodes, N_U)
         S = np.stack([asm.deck_section_matrix(node) for node in nodes])     # (n, 3, 6): h, p, alpha
         q_node = np.stack([full[asm.dof_index(node, "ux"):asm.dof_index(node, "ux") + 6] for node in nodes])
@@ -196,8 +197,9 @@ def mean_deck_response(structure, U, coefficients, rho) -> pd.DataFrame:
         values = mean_response(structure, U, coefficients, rho)
         deck = structure.deck_shapes
         nodes = np.asarray(deck.node) if deck.node is not None else np.arange(len(deck.s))
-        x = np.asarray(deck.xyz)[:, 0] if deck.xyz is not None else np.asarray(deck.s, dtype=float)
+        x, s = station_coordinates(deck)
         hpa = np.einsum("jnm,um->unj", np.stack([deck.h, deck.p, deck.alpha]).astype(float), values)
     n = len(nodes)
     return pd.DataFrame({"U": np.repeat(U, n), "node": np.tile(nodes, U.size), "x": np.tile(x, U.size),
+                         "s": np.tile(s, U.size),
                          "p": hpa[..., 1].ravel(), "h": hpa[..., 0].ravel(), "alpha": hpa[..., 2].ravel()})
