@@ -244,12 +244,28 @@ def with_scaled_sections(model, **factors):
 
 # ----------------------------------------------------------------------------- region labels (Table 8)
 
+def _deck_axis_in_plan(asm) -> np.ndarray:
+    """The unit vector in plan (z = 0) from the first deck node to the last, signed so that its larger
+    component is positive: ``xyz @ axis`` is x on a deck laid along x (either way), y on one along y."""
+    stations = asm.deck_stations()
+    chord = stations[["x", "y"]].to_numpy(dtype=float)
+    chord = chord[-1] - chord[0]
+    if not np.any(chord):
+        raise AnalysisInputError("region_labels: the deck's first and last nodes coincide in plan; the spans "
+                                 "are positions along the deck's axis, which it does not have")
+    chord = chord / np.linalg.norm(chord)
+    chord = chord if chord[np.argmax(np.abs(chord))] > 0 else -chord
+    return np.array([chord[0], chord[1], 0.0])
+
+
 def _node_regions(model, main_span, side_spans, pylons, tolerance=1e-6) -> dict[int, str]:
     """Region of every node: "" (main-span deck), a side-span prefix, a pylon prefix, or "other".
 
-    Deck nodes go by their x; rigid-link slaves (stay anchorages) follow their master; every
-    other node belongs to the pylon whose x it shares (to ``tolerance`` of the span)."""
+    Deck nodes go by their position along the deck's axis (:func:`_deck_axis_in_plan`); rigid-link
+    slaves (stay anchorages) follow their master; every other node belongs to the pylon whose position
+    it shares (to ``tolerance`` of the span)."""
     asm = assemble(model)
+    axis = _deck_axis_in_plan(asm)
     deck_nodes = set(int(n) for n in asm.deck_stations()["node"])
     span = max(abs(main_span[1] - main_span[0]), 1.0)
     region = {}
@@ -257,7 +273,7 @@ def _node_regions(model, main_span, side_spans, pylons, tolerance=1e-6) -> dict[
         master = node
         while master in model.rigid_links:
             master = model.rigid_links[master]
-        x = model.nodes[master][0]
+        x = float(np.asarray(model.nodes[master], dtype=float) @ axis)
         if master in deck_nodes:
             inside = [name for name, (a, b) in side_spans.items() if min(a, b) - tolerance * span <= x
                       <= max(a, b) + tolerance * span and not (min(main_span) <= x <= max(main_span))]
@@ -282,7 +298,9 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     r"""Labels of the paper's Table 8 for FE modes of a cable-stayed bridge: ``[prefix-]X-S|A-n``.
 
     ``main_span`` = (x_start, x_end) of the main span; ``side_spans`` = {prefix: (x_start, x_end)},
-    e.g. ``{"LS": (0, 272), "SS": (782, 1004)}``; ``pylons`` = {prefix: x}, e.g. ``{"HP": 272}``.
+    e.g. ``{"LS": (0, 272), "SS": (782, 1004)}``; ``pylons`` = {prefix: x}, e.g. ``{"HP": 272}``.  The
+    positions are along the deck's axis in plan: x on a deck laid along x, y on one along y, the
+    projection on the deck's chord at any other angle (:func:`_deck_axis_in_plan`).
     For each mode the kinetic energy :math:`\phi_i (M \phi)_i` is summed by region (the main-span
     deck, each side span's deck, each pylon; stay anchorages count with the deck node they are linked
     to, the stays' lumped mass with their end nodes).  The prefix is the region holding most of it
@@ -309,7 +327,7 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     total = sum(shares.values())
     shares = {name: value / total for name, value in shares.items()}
     deck = modes.deck_shapes
-    x = deck.xyz[:, 0]
+    x = deck.xyz @ _deck_axis_in_plan(asm)
     spans = {"": main_span, **side_spans}
     rows, counts = [], {}
     for r in np.argsort(modes.omega, kind="stable"):
