@@ -682,6 +682,27 @@ def test_check_counts_the_rows_gives_units_and_a_models_frequencies(capsys):
         assert f"{omega:.5g}" in out
 
 
+@pytest.mark.parametrize("wind, words", [
+    ([0.5, 0.75 ** 0.5, 0.0], "up to 30 degrees off the normal to the deck (element 1)"),
+    ([0.0, 0.75 ** 0.5, 0.5], "inclined up to 30 degrees to the deck's horizontal (element 1"),
+])
+def test_a_wind_off_the_normal_to_the_deck_is_said_and_gives_the_normal_winds_speeds(tmp_path, capsys, wind, words):
+    """A skewed or inclined wind was taken without a word: each element takes the wind's direction
+    normal to it, at the full speed U.  In plan that is the wind normal to the deck, so its speeds (the
+    normal component's) are the shipped model's to the digit; inclined, the forces act in the wind's axes."""
+    data = json.loads(AIRFOIL.read_text())
+    data["decks"]["airfoil"]["wind"] = wind
+    path = tmp_path / "wind_off_normal.json"
+    path.write_text(json.dumps(data))
+    for argv in (["check", path], ["flutter", "--model", path, "--K", "0.55,0.85,7"]):
+        status, out, err = run(argv, capsys)
+        assert status == 0, err
+        assert f"wind of deck airfoil: {words}" in out
+    status, normal, err = run(["flutter", "--model", AIRFOIL, "--K", "0.55,0.85,7"], capsys)
+    assert status == 0 and "wind of deck" not in normal
+    assert (printed_U(out) == printed_U(normal)) == (wind[2] == 0.0)
+
+
 def test_the_verdict_without_flutter_gives_the_speed_every_branch_reached():
     from flutterlab.app.workflow import verdict
 

@@ -8,6 +8,7 @@ from flutterlab.conventions import (
     nodal_section_matrix,
     section_directions,
     section_motion_matrix,
+    wind_angles,
 )
 from flutterlab.errors import FlutterlabError, ModelError
 
@@ -62,6 +63,21 @@ def test_wind_from_the_other_side_flips_p_and_alpha_not_h():
 def test_skew_wind_uses_its_component_normal_to_the_deck():
     _, d_p, _ = section_directions((1, 0, 0), (1, 1, 0))
     np.testing.assert_allclose(d_p, [0, 1, 0], atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_wind_angles_are_the_skew_in_plan_and_the_inclination_in_any_frame(seed):
+    """A wind at beta off the normal in plan and gamma above the horizontal, ``(cos g sin b, cos g cos b,
+    sin g)`` to a deck along x: its skew is arcsin(cos g sin b), the angle to the plane x = 0, and its normal
+    component ``(0, cos g cos b, sin g)`` is inclined by arctan(tan g / cos b); in any rotated frame alike."""
+    rng = np.random.default_rng(seed)
+    R = random_rotation(rng)
+    beta, gamma = rng.uniform(-1.2, 1.2), rng.uniform(-0.6, 0.6)
+    wind = [np.cos(gamma) * np.sin(beta), np.cos(gamma) * np.cos(beta), np.sin(gamma)]
+    skew, inclination = wind_angles(R @ [1, 0, 0], R @ wind, R @ [0, 0, 1])
+    assert skew == pytest.approx(np.degrees(np.arcsin(abs(np.cos(gamma) * np.sin(beta)))), abs=1e-9)
+    assert inclination == pytest.approx(np.degrees(np.arctan(abs(np.tan(gamma) / np.cos(beta)))), abs=1e-9)
+    assert wind_angles((1, 0, 0), (0, -1, 0)) == (0.0, 0.0)
 
 
 @pytest.mark.parametrize("seed", range(8))

@@ -158,6 +158,37 @@ def _check_coefficients(path) -> list[str]:
 CHECK_MODES = 8
 
 
+#: A deck's mean wind more than this many degrees off the normal to one of its elements, or inclined to
+#: the element's horizontal, is said so where the model is described (a curved deck's wind is off the
+#: normal to most elements: a degree is about the chord of a 57-element circle).
+WIND_ANGLE_NOTED = 1.0
+
+
+def wind_angle_notes(model) -> list[str]:
+    """Lines for the decks whose mean wind is skewed to their elements or inclined to their horizontal
+    (:meth:`flutterlab.fem.Assembly.wind_angles`), with what the analysis makes of it."""
+    angles = flutterlab.assemble(model).wind_angles()
+    lines = []
+    for k, deck in enumerate(model.decks):
+        rows = angles[angles["deck"] == k]
+        if not len(rows):
+            continue
+        name = deck.name or k
+        skew = rows.loc[rows["skew_deg"].idxmax()]
+        if skew["skew_deg"] > WIND_ANGLE_NOTED:
+            lines.append(f"wind of deck {name}: up to {skew['skew_deg']:.3g} degrees off the normal to the deck "
+                         f"(element {int(skew['element'])}); each element takes the wind's direction normal to it "
+                         "at the full speed U, so the speeds are those of the wind's normal component (by the "
+                         "cosine rule, a wind skewed by beta reaches them at U / cos beta)")
+        tilt = rows.loc[rows["inclination_deg"].idxmax()]
+        if tilt["inclination_deg"] > WIND_ANGLE_NOTED:
+            lines.append(f"wind of deck {name}: inclined up to {tilt['inclination_deg']:.3g} degrees to the deck's "
+                         f"horizontal (element {int(tilt['element'])}, normal to its 'up'); lift and drag act normal "
+                         "to and along the wind, as if the section were at that incidence: give a horizontal "
+                         "wind, and the incidence through the derivative table")
+    return lines
+
+
 def _check_model(path, missing="error", extrapolate="raise") -> list[str]:
     model = flutterlab.read_model(path, missing=missing, extrapolate=extrapolate)
     asm = flutterlab.assemble(model)
@@ -166,6 +197,7 @@ def _check_model(path, missing="error", extrapolate="raise") -> list[str]:
              f"{len(model.supports)} supported nodes; {asm.n} free DOFs"]
     for k, deck in enumerate(model.decks):
         lines.append(f"  deck {deck.name or k}: B = {deck.B:g} m, derivatives {deck.source or '(none)'}")
+    lines += ["  " + line for line in wind_angle_notes(model)]
 
     massive = int((asm.M.diagonal() > 0).sum())
     if massive == 0:

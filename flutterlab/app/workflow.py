@@ -29,7 +29,7 @@ from ..flutter.multimode import multimode
 from ..flutter.onset import UNRESOLVED_ONSET
 from ..flutter.result import limiting_branch, partial_search
 from ..modes import Modes
-from .check import CSV_UNITS  # the units of the tables, shared with `flutterlab check`
+from .check import CSV_UNITS, wind_angle_notes  # shared with `flutterlab check`
 
 # The buffeting run's modules (flutterlab.buffeting, flutterlab.wind, and the p-k's flutterlab.flutter.pk)
 # are imported inside the functions that use them: `flutterlab flutter` needs none of them, and they
@@ -283,6 +283,7 @@ def describe_inputs(inputs: Inputs, result=None, modes=None) -> list[str]:
             f"its {len(modes)} lowest natural modes ({_labels(modes.labels)})"
         lines.append(f"model {inputs.path}: {len(m.nodes)} nodes, {len(m.elements)} elements, "
                      f"{len(m.decks)} deck(s); {analysis}")
+        lines += wind_angle_notes(m)
     else:
         what = "section model" if inputs.kind == "section" else "modes"
         lines.append(f"{what} {inputs.path}: {len(inputs.modes)} modes ({', '.join(inputs.modes.labels)}), "

@@ -39,7 +39,7 @@ import scipy.sparse.linalg as spla
 from .. import _validate
 from .. import _generated as gen
 from ..aero import AeroTerm
-from ..conventions import NODE_DOFS, nodal_section_matrix, section_motion_matrix
+from ..conventions import NODE_DOFS, nodal_section_matrix, section_motion_matrix, wind_angles
 from ..errors import ModelError
 from .cable import catenary_cable_matrices
 from .model import _LOCAL_INDEX, Beam, Cable
@@ -384,6 +384,15 @@ class Assembly:
             T[beam.id] = section_motion_matrix(axis, beam.deck.wind, beam.up,
                                                where=f"element {beam.id} (deck beam)")
         return T
+
+    def wind_angles(self) -> pd.DataFrame:
+        """One row per deck element: ``element, deck`` (index in ``model.decks``), ``skew_deg`` and
+        ``inclination_deg`` of its deck's mean wind to it (:func:`flutterlab.conventions.wind_angles`)."""
+        rows = [(beam.id, self.model.decks.index(beam.deck),
+                 *wind_angles(self.model.nodes[beam.nodes[1]] - self.model.nodes[beam.nodes[0]], beam.deck.wind,
+                              beam.up))
+                for beam in self._beams if beam.deck is not None]
+        return pd.DataFrame(rows, columns=["element", "deck", "skew_deg", "inclination_deg"])
 
     def aero_terms(self, kind: str = "consistent") -> list[AeroTerm]:
         """One :class:`~flutterlab.aero.AeroTerm` per deck: 18 sparse complex (n, n) bases.
