@@ -5,6 +5,9 @@ Every error a user can provoke with a file, a model or an argument derives from
 is wrong and where (file, row, column, node or element id).
 """
 
+import sys
+import warnings
+
 
 class FlutterlabError(ValueError):
     """Base class of every flutterlab input error."""
@@ -36,6 +39,15 @@ class ModesDataError(FlutterlabError):
 
 class FlutterlabWarning(UserWarning):
     """An input flutterlab accepts but doubts (an implausible air density, say): the run goes on."""
+
+
+def show_warnings_plainly():
+    """Show a warning as one line, 'flutterlab: warning: ...', without the Python file and line that
+    raised it (they mean nothing to a user of the command or a reader of the report); on stderr."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"flutterlab: warning: {message}", file=sys.stderr if file is None else file)
+
+    warnings.showwarning = show
 
 
 class FlutterlabDeprecationWarning(DeprecationWarning):

@@ -321,7 +321,7 @@ def test_a_models_p_k_and_buffeting_share_one_eigen_solve(tmp_path, monkeypatch)
     from flutterlab.app import workflow
 
     wind = json.loads((DATA / "wind" / "iabse_tg31_2a_wind.json").read_text())
-    wind["coefficients"].update(B=40.0, D=4.0)  # the airfoil's width
+    # per B = 31 m, of another deck than the airfoil's 40 m: the run warns, and goes on
     (tmp_path / "wind.json").write_text(json.dumps(wind))
     solves = []
     monkeypatch.setattr(workflow, "modal", lambda *a, **k: solves.append(a) or modal(*a, **k))
@@ -335,7 +335,7 @@ def test_a_models_p_k_and_buffeting_share_one_eigen_solve(tmp_path, monkeypatch)
 def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for_and_its_buffeting(tmp_path, capsys):
     page = tmp_path / "report.html"
     wind = json.loads((DATA / "wind" / "iabse_tg31_2a_wind.json").read_text())
-    wind["coefficients"].update(B=40.0, D=4.0)  # the airfoil's width
+    # per B = 31 m, of another deck than the airfoil's 40 m: the run warns, and goes on
     (tmp_path / "wind.json").write_text(json.dumps(wind))
     status, _, err = run(["report", "--quiet", "--model", AIRFOIL, "--damping", "0.005", "--cluster", "local",
                           "--workers", "2", "--wind", tmp_path / "wind.json", "-U", "20", "40", "-o", page], capsys)
@@ -347,6 +347,9 @@ def test_a_models_report_solves_its_sweep_on_the_cluster_asked_for_and_its_buffe
     section = html[html.index("Buffeting response"):html.index("Files")]
     assert "not part of this report" not in section and "RMS buffeting response" in section
     assert "0.005 to " in section and "over the 30 modes" in section
+    # the warning as the console shows it, not with the flutterlab source file and line that raised it
+    assert "flutterlab: warning: buffeting: the static coefficients are per B = 31 m" in section
+    assert "FlutterlabWarning" not in html and "workflow.py" not in html
     # a cluster for modes is refused before a kernel starts
     status, _, err = run(["report", "--quiet", "--modes", MODES, "--derivatives", BB3, "--cluster", "local",
                           "-o", tmp_path / "r.html"], capsys)

@@ -22,7 +22,7 @@ import sys
 import warnings
 
 import flutterlab  # flutterlab.buffeting: loaded on first use (the package's lazy names)
-from ..errors import FlutterlabError, FlutterlabWarning
+from ..errors import FlutterlabError, FlutterlabWarning, show_warnings_plainly
 from .. import __version__, app
 from ..defaults import AIR_DENSITY, CONTINUATIONS, MODEL_BUFFETING_MODES, SUBDIVISIONS
 
@@ -349,7 +349,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         with warnings.catch_warnings():
-            _show_warnings_plainly()
+            show_warnings_plainly()
             if getattr(args, "strict", False):
                 warnings.simplefilter("error", FlutterlabWarning)
             return args.run(args)
@@ -360,15 +360,6 @@ def main(argv=None) -> int:
         # a FlutterlabWarning (a UserWarning) arrives here as an exception under --strict
         print(f"flutterlab {args.command}: error: {_message(error)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-
-
-def _show_warnings_plainly():
-    """A warning on the console is one line, 'flutterlab: warning: ...', without the Python file and
-    line that raised it (they mean nothing to a user of the command)."""
-    def show(message, category, filename, lineno, file=None, line=None):
-        print(f"flutterlab: warning: {message}", file=sys.stderr if file is None else file)
-
-    warnings.showwarning = show
 
 
 if __name__ == "__main__":
