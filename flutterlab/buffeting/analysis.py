@@ -206,9 +206,9 @@ def check_damped(rows):
     if len(undamped):
         r = undamped.iloc[0]
         raise AnalysisInputError(
-            f"buffeting: at U = {r.U:g} m/s the branch of mode '{r['mode']}' has no damping (p-k damping ratio "
-            f"{r.damping_ratio:.2g}): its structural damping is zero and the wind does not damp it, so its "
-            f"response is unbounded; give a structural damping ratio (damping=..., --damping)")
+            f"buffeting: the branch of mode '{r['mode']}' has no damping (p-k damping ratio {r.damping_ratio:.2g} "
+            f"at U = {r.U:g} m/s): its structural damping is zero and the wind does not damp it, so its response "
+            f"is unbounded; give a structural damping ratio (damping=..., --damping)")
 
 
 def _onset_check(modes, speeds, rho, xi, aero):
