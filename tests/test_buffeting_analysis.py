@@ -433,3 +433,37 @@ def test_a_deck_in_any_direction_in_plan_has_its_midspan_and_rms_where_one_along
         assert all(np.allclose(axis.get_lines()[0].get_xdata(), stations[:9]) for axis in fig.axes[3:])
         plt.close(fig)
     np.testing.assert_allclose(results[90.0].rms["x"], 0.0, atol=1e-9)
+
+
+def test_decks_side_by_side_have_their_midspan_on_the_first_and_a_line_each_along_the_deck():
+    """Two parallel cantilevers, 200 m and 400 m long (each deck's s from its own first node): midspan is the
+    first deck's (s = 100 m), not the middle of both decks' s (200 m, the first deck's tip); along the deck
+    each deck is its own line, in its speed's colour, and the legend names each speed once."""
+    import matplotlib.pyplot as plt
+
+    from flutterlab.fem import Deck, Model, Section, modal
+
+    E, G = 2.1e11, 8.1e10
+    section = Section(E=E, G=G, area=1.0, I_vertical=2.1e12 / E, I_lateral=1.8e14 / E, J=4.1e11 / G,
+                      mass=2.0e4, mass_inertia=5.44e6)
+    model = Model()
+    for name, y, length, n in (("a", 0.0, 200.0, 8), ("b", 60.0, 400.0, 16)):
+        deck = Deck(40.0, FlutterDerivatives.theodorsen(), name=name)
+        nodes = [model.add_node(x, y, 0.0) for x in np.linspace(0.0, length, n + 1)]
+        for a_node, b_node in zip(nodes[:-1], nodes[1:]):
+            model.add_beam(a_node, b_node, section, up=(0.0, 0.0, 1.0), deck=deck)
+        model.fix(nodes[0], "all")
+    coefficients = StaticCoefficients(B=40.0, D=4.0, CD=0.36, CL=-0.2, CM=0.12, dCD=0.0, dCL=4.2, dCM=1.2)
+    wind = Turbulence(Iu=0.1, Iw=0.05, Lux=200.0, Lwx=20.0, Cuy=10.0, Cwy=6.5, Cuz=10.0, Cwz=3.0)
+    result = flutterlab.buffeting(modal(model, 8), [20.0, 40.0], wind=wind, coefficients=coefficients, rho=RHO,
+                                  damping=0.005)
+    midspan = result.at()
+    np.testing.assert_allclose(midspan["s"], 100.0)
+    np.testing.assert_allclose(result.mean.loc[result.mean["node"] == midspan["node"].iloc[0], "x"], 100.0)
+    fig = result.plot()
+    for axis in fig.axes[3:]:
+        lines = axis.get_lines()
+        assert sorted(len(line.get_xdata()) for line in lines) == [9, 9, 17, 17]
+        assert len({line.get_color() for line in lines}) == 2
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["20 m/s", "40 m/s"]
+    plt.close(fig)
