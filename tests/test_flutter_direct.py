@@ -19,6 +19,8 @@ from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
 from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients, rayleigh_modal_ratios
 
+from shipped import THREE_SPAN, three_span_turned_in_plan
+
 MODEL = Path(__file__).resolve().parents[1] / "data" / "models" / "cantilever_airfoil.json"
 #: Table 2, 'Present' columns: modes combined -> (U_f m/s, omega_f rad/s).
 TABLE_2 = {2: (98.74, 1.708), 3: (98.74, 1.708), 4: (98.93, 1.706), 7: (99.12, 1.705)}
@@ -263,6 +265,18 @@ def test_direct_invariance_with_all_18_measured_derivatives():
         np.testing.assert_array_equal(turned[:, 0], reference[:, 0])
         magnitude = np.hypot(reference[:, 1], reference[:, 2])
         assert np.all(np.abs(turned[:, 1:] - reference[:, 1:]) <= 2 * ACCURACY * magnitude[:, None])
+
+
+def test_a_cable_stayed_bridge_turned_in_plan_has_the_same_roots(tmp_path):
+    """The three-span bridge laid along y (its supports, element references and wind turned with it):
+    the same natural frequencies and multi-mode roots, through the stays' geometric stiffness, the pylons
+    and the supports' global DOFs, which the cantilever's invariance tests do not have."""
+    K = np.geomspace(0.4, 1.2, 5)
+    modes = [modal(read_model(path), 12) for path in (THREE_SPAN, three_span_turned_in_plan(tmp_path))]
+    np.testing.assert_allclose(modes[1].omega, modes[0].omega, rtol=1e-10)
+    assert list(modes[1].labels) == list(modes[0].labels)
+    roots = [_sorted_roots(multimode(m, rho=1.25, K=K)) for m in modes]
+    np.testing.assert_allclose(roots[1], roots[0], rtol=0, atol=1e-7)  # ARPACK's shapes, as above
 
 
 # --- issue 9: which roots are branches, and round-off crossings ----------------------------------------

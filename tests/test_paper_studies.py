@@ -6,7 +6,6 @@ flutterlab.flutter.classical (Bisplinghoff, Ashley and Halfman 1955), and Ge and
 torsional frequencies as printed in Table 1 of the paper (Vu et al., section 4.1.1).
 """
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +22,8 @@ from flutterlab.errors import AnalysisInputError, FlutterlabError, ModeSelection
 from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import multimode
 from flutterlab.modes import Modes
+
+from shipped import three_span_turned_in_plan
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 AIRFOIL = DATA / "models" / "cantilever_airfoil.json"
@@ -343,33 +344,12 @@ def test_region_labels_of_a_symmetric_bridge_are_its_classification():
     np.testing.assert_allclose(shares, 1.0, rtol=1e-12)
 
 
-def _three_span_turned_in_plan(tmp_path):
-    """The three-span bridge turned by 90 degrees in plan (x, y -> -y, x), its supports', elements' and
-    wind's directions with it: the same structure, laid along y."""
-    data = json.loads(THREE_SPAN.read_text())
-    for node in data["nodes"]:
-        node["x"], node["y"] = -node["y"], node["x"]
-    for deck in data["decks"].values():
-        wind = deck["wind"]
-        deck["wind"] = [-wind[1], wind[0], wind[2]]
-    turned = {"ux": "uy", "uy": "ux", "rx": "ry", "ry": "rx", "uz": "uz", "rz": "rz"}
-    for support in data["supports"]:
-        support["dofs"] = " ".join(turned[dof] for dof in support["dofs"].split())
-    for element in data["elements"]:
-        if element.get("up") is not None:
-            up = element["up"]
-            element["up"] = [-up[1], up[0], up[2]]
-    path = tmp_path / "three_span_along_y.json"
-    path.write_text(json.dumps(data))
-    return read_model(path)
-
-
 def test_region_labels_are_by_the_position_along_the_deck_whatever_its_direction_in_plan(tmp_path):
     """The spans are given along the deck: laid along y, the bridge's regions were chosen by x = 0 at
     every deck node (all in the side span starting at 0) and its pylons, at x = 0 too, by none."""
     spans = dict(main_span=(130.0, 515.0), side_spans={"SS": (0.0, 130.0), "LS": (515.0, 645.0)},
                  pylons={"HP": 130.0, "LP": 515.0})
-    along_x, along_y = read_model(THREE_SPAN), _three_span_turned_in_plan(tmp_path)
+    along_x, along_y = read_model(THREE_SPAN), read_model(three_span_turned_in_plan(tmp_path))
     tables = [paper.region_labels(modal(model, 8), model, **spans) for model in (along_x, along_y)]
     assert list(tables[1]["label"]) == list(tables[0]["label"])
     shares = [table.filter(like="energy_") for table in tables]
