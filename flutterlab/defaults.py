@@ -20,3 +20,6 @@ SUBDIVISIONS = 4
 #: The natural modes of a finite-element model that its buffeting analysis combines (its direct flutter
 #: analysis follows as many branches); here so that the command's parser can show it.
 MODEL_BUFFETING_MODES = 30
+#: The duration (s) over which the buffeting response's expected extremes are taken (Davenport's peak
+#: factor, flutterlab.buffeting.peak): the usual 10-minute mean-wind period; here for the command's parser.
+PEAK_DURATION = 600.0

@@ -282,6 +282,12 @@ def test_report_is_one_offline_html_page(tmp_path, capsys):
     for row in result.rms.itertuples():
         for value in (row.p, row.h, row.alpha, row.alpha * wind.coefficients.B / 2):
             assert f">{value:.4g}</td>" in section
+    # ... and its expected extremes over 600 s, the library's (checked against Davenport's g from the
+    # response spectrum's moments in test_cli_buffeting.py)
+    assert "Expected extremes over 600 s" in section
+    for row in result.peak().itertuples():
+        for value in (row.p_max, row.p_min, row.h_max, row.h_min, row.alpha_max, row.alpha_min):
+            assert f">{value:.4g}</td>" in section
     assert f"U_f = {expected.U:.4f} m/s" in section
     summary = design_summary(modes, 30.0, factor=1.2)
     assert f"U_f / U_ref = {summary.U_f:.4g} / 30 = {summary.margin:.3f}" in section
@@ -321,7 +327,7 @@ def test_a_models_p_k_and_buffeting_share_one_eigen_solve(tmp_path, monkeypatch)
     from flutterlab.app import workflow
 
     wind = json.loads((DATA / "wind" / "iabse_tg31_2a_wind.json").read_text())
-    # per B = 31 m, of another deck than the airfoil's 40 m: the run warns, and goes on
+    wind["coefficients"].update(B=40.0, D=4.0)  # the airfoil's width
     (tmp_path / "wind.json").write_text(json.dumps(wind))
     solves = []
     monkeypatch.setattr(workflow, "modal", lambda *a, **k: solves.append(a) or modal(*a, **k))

@@ -61,11 +61,45 @@ def test_full_bridge_prints_the_rms_at_the_chosen_nodes_and_writes_tables_and_pl
         np.testing.assert_allclose(printed, ours, rtol=6e-4)   # four significant digits printed
     assert "quasi-steady derivatives" in out and "admittance davenport" in out
     assert f"coherence on {expected.inputs['subdivisions']} sub-intervals between deck nodes" in out
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["mean.csv", "rms.csv", "rms.png", "spectra.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mean.csv", "peak.csv", "rms.csv", "rms.png",
+                                                          "spectra.png"]
     table = pd.read_csv(tmp_path / "rms.csv")
     assert list(table.columns) == ["U (m/s)", "node", "x (m)", "s (m)", "p (m)", "h (m)", "alpha (rad)"]
     np.testing.assert_allclose(table["h (m)"], expected.rms["h"], rtol=1e-9)
     assert (tmp_path / "spectra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the expected extremes over 600 s, mean +/- g sigma: g Davenport's of the up-crossing rate
+    # nu = sqrt(m2 / m0), here from the moments of the node's response spectrum (the result takes them from
+    # the modal spectra), sigma and the mean from the library's tables
+    peak = pd.read_csv(tmp_path / "peak.csv")
+    assert list(peak.columns[:6]) == ["U (m/s)", "node", "x (m)", "s (m)", "p max (m)", "p min (m)"]
+    for node in (26, 36):
+        spectra = expected.spectra(node)
+        printed = _printed_extremes(out, node)
+        for k, U in enumerate((15, 30, 45)):
+            at = spectra[spectra["U"] == U]
+            f, S = at["f_Hz"].to_numpy(), at["S_h"].to_numpy()
+            m0 = np.sum(0.5 * (S[1:] + S[:-1]) * np.diff(f)) + S[0] * f[0]
+            m2 = np.sum(0.5 * ((f**2 * S)[1:] + (f**2 * S)[:-1]) * np.diff(f)) + f[0] ** 2 * S[0] * f[0]
+            nT = np.sqrt(m2 / m0) * 600.0
+            g = np.sqrt(2 * np.log(nT)) + 0.5772156649 / np.sqrt(2 * np.log(nT))
+            row = (expected.rms["U"] == U) & (expected.rms["node"] == node)
+            mean, sigma = expected.mean.loc[row, "h"].iloc[0], expected.rms.loc[row, "h"].iloc[0]
+            np.testing.assert_allclose(printed[k, [3, 4]], [mean - g * sigma, mean + g * sigma], rtol=6e-4)
+            in_file = peak[(peak["U (m/s)"] == U) & (peak["node"] == node)]
+            np.testing.assert_allclose(in_file[["h min (m)", "h max (m)"]].to_numpy()[0],
+                                       [mean - g * sigma, mean + g * sigma], rtol=1e-9)
+
+
+def _printed_extremes(out, node):
+    """The rows of the printed extremes of ``node``: U, p min, p max, h min, h max, alpha min, alpha max."""
+    block = out.split(f"expected extremes at node {node} over 600 s")[1].splitlines()[2:]
+    rows = []
+    for line in block:
+        cells = line.split()
+        if len(cells) != 7 or not re.match(r"^[0-9.]+$", cells[0]):
+            break
+        rows.append([float(c) for c in cells])
+    return np.array(rows)
 
 
 def test_midspan_by_default_and_a_coefficient_table_replaces_the_wind_files(tmp_path, capsys):
@@ -213,6 +247,8 @@ def test_a_models_damping_is_one_rayleigh_ratio_and_not_none(tmp_path, capsys, d
     ({"--thresholds": "0,0.5"}, ["--thresholds: 0.5 is not a plausible damping ratio", "for 0.5 %, give 0.005"]),
     ({"--use": ""}, ["--use '' names no mode", "leave --use out"]),
     ({"--use": "1,4"}, ["'1,4': 4 is no mode number", "there are 3 modes, numbered 1 to 3"]),
+    ({"--duration": "0"}, ["--duration 0: give the duration of the expected extremes in seconds"]),
+    ({"--duration": "ten"}, ["--duration ten: give the duration"]),
 ])
 def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     broken = tmp_path / "broken.json"
@@ -231,5 +267,5 @@ def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     assert "Traceback" not in err
     for word in words:
         assert word in err, err
-    if {"--U-ref", "--factor", "--thresholds", "--use", "--subdivisions", "--nodes"} & set(change):
+    if {"--U-ref", "--factor", "--thresholds", "--use", "--subdivisions", "--nodes", "--duration"} & set(change):
         assert out == ""  # the options are refused before the analysis runs, not after it printed its results

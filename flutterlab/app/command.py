@@ -24,7 +24,7 @@ import warnings
 import flutterlab  # flutterlab.buffeting: loaded on first use (the package's lazy names)
 from ..errors import FlutterlabError, FlutterlabWarning, show_warnings_plainly
 from .. import __version__, app
-from ..defaults import AIR_DENSITY, CONTINUATIONS, MODEL_BUFFETING_MODES, SUBDIVISIONS
+from ..defaults import AIR_DENSITY, CONTINUATIONS, MODEL_BUFFETING_MODES, PEAK_DURATION, SUBDIVISIONS
 
 # Each subcommand reaches what it runs through ``app.check``, ``app.workflow``, ``app.html_report``
 # (loaded on first use, flutterlab/app/__init__.py) and ``flutterlab.buffeting``: ``flutterlab check``
@@ -125,7 +125,10 @@ def _buffeting_arguments(parser):
     parser.add_argument("--factor", type=float, default=1.0, help="required U_f / U_ref (default 1)")
     parser.add_argument("--thresholds", default="0,0.005", metavar="RATIOS",
                         help="damping ratios of the design summary, comma-separated (default 0,0.005: 0 and 0.5 %%)")
-    parser.add_argument("--out", metavar="DIR", help="write rms.csv, mean.csv, rms.png and spectra.png here")
+    parser.add_argument("--duration", default=PEAK_DURATION, metavar="S",
+                        help=f"duration of the expected extremes, mean +/- g RMS with Davenport's peak factor g "
+                             f"(s; default {PEAK_DURATION:g})")
+    parser.add_argument("--out", metavar="DIR", help="write rms.csv, mean.csv, peak.csv, rms.png and spectra.png here")
     _derivative_arguments(parser, extrapolate="hold")
     parser.add_argument("--strict", action="store_true", help="treat the plausibility warnings as errors")
 
@@ -194,6 +197,8 @@ def build_parser() -> argparse.ArgumentParser:
                          help="beyond the table's largest reduced velocity (default: quasi-steady)")
     section.add_argument("--subdivisions", type=int, default=SUBDIVISIONS, metavar="N",
                          help=f"sub-intervals between deck nodes for the load's coherence (default {SUBDIVISIONS})")
+    section.add_argument("--duration", default=PEAK_DURATION, metavar="S",
+                         help=f"duration of the expected extremes (s; default {PEAK_DURATION:g})")
     section.add_argument("--U-ref", dest="U_ref", type=float, metavar="M_S",
                          help="reference wind speed of the design summary (flutter margin U_f / U_ref)")
     section.add_argument("--factor", type=float, default=1.0, help="required U_f / U_ref (default 1)")
@@ -268,6 +273,7 @@ def run_buffeting(args) -> int:
     _check_out(args)
     thresholds = _design_thresholds(args)
     workflow, buffeting = app.workflow, flutterlab.buffeting
+    duration = workflow.parse_duration(args.duration)
     inputs = workflow.read_inputs(modes_file=args.modes, section_file=args.section, model_file=args.model,
                                   derivatives_file=args.derivatives, missing=args.missing, extrapolate=args.extrapolate,
                                   n_modes=MODEL_BUFFETING_MODES)
@@ -283,14 +289,14 @@ def run_buffeting(args) -> int:
     if args.continuation == "quasi-steady" and any(not table.is_analytic for _, table, _ in
                                                     workflow.derivative_tables(inputs)):
         print("beyond the table's largest reduced velocity: the quasi-steady derivatives of the static coefficients")
-    print("\n".join(workflow.describe_buffeting(result, wind, args.nodes)))
+    print("\n".join(workflow.describe_buffeting(result, wind, args.nodes, duration=duration)))
     if args.U_ref is not None:
         summary = buffeting.design_summary(modes, args.U_ref, factor=args.factor, thresholds=thresholds, use=use,
                                            rho=args.rho, damping=damping)
         print("design summary:")
         print("\n".join("  " + line for line in summary.lines()))
     if args.out:
-        for path in workflow.write_buffeting_outputs(result, args.out, args.nodes):
+        for path in workflow.write_buffeting_outputs(result, args.out, args.nodes, duration):
             print(f"wrote {path}")
     return 0
 
@@ -313,7 +319,7 @@ def run_report(args) -> int:
         coefficients_file=args.coefficients, incidence=args.incidence, speeds=args.speeds, U_ref=args.U_ref,
         factor=args.factor, thresholds=args.thresholds, admittance=args.admittance,
         continuation=args.continuation, nodes=args.nodes, subdivisions=args.subdivisions, cluster=args.cluster,
-        workers=args.workers)
+        workers=args.workers, duration=app.workflow.parse_duration(args.duration))
     print(f"wrote {path}")
     return 0
 

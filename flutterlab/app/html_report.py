@@ -15,7 +15,7 @@ import re
 import tempfile
 from pathlib import Path
 
-from ..defaults import SUBDIVISIONS
+from ..defaults import PEAK_DURATION, SUBDIVISIONS
 from ..errors import FlutterlabError
 from .kernels import ThisPythonKernelManager
 from .notebook import execute
@@ -71,14 +71,15 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
                  show_code=False, progress=True, missing="error", extrapolate="raise", K=None,
                  strict=False, wind_file=None, coefficients_file=None, incidence=0.0, speeds=None, U_ref=None,
                  factor=1.0, thresholds="0,0.005", admittance=None, continuation="quasi-steady",
-                 nodes=None, subdivisions=SUBDIVISIONS, cluster=None, workers=None) -> Path:
+                 nodes=None, subdivisions=SUBDIVISIONS, cluster=None, workers=None,
+                 duration=PEAK_DURATION) -> Path:
     """Execute the template on these inputs and write the HTML page ``output``; returns its path.
 
     Paths are relative to the current directory.  The inputs are read once here first, so
     that bad input fails with its own message before a kernel starts.  ``notebook``: also
     keep the executed notebook; ``results_dir``: keep the CSV tables there.  ``wind_file`` (and the
     other buffeting arguments, as for ``flutterlab buffeting``; ``speeds`` a list or "15,30") adds the
-    buffeting section and, with ``U_ref``, the design summary.  ``cluster``, ``workers``: where a model's
+    buffeting section and, with ``U_ref``, the design summary (``duration``: of its expected extremes, s).  ``cluster``, ``workers``: where a model's
     K sweep is solved (:func:`.workflow.parse_cluster`).
     """
     import nbformat
@@ -107,7 +108,8 @@ def write_report(*, output, modes_file=None, section_file=None, model_file=None,
                   "incidence": float(incidence), "buffeting_speeds": speeds or "", "U_ref": U_ref, "factor": float(factor),
                   "thresholds": thresholds or "", "admittance": admittance or "", "continuation": continuation,
                   "nodes": ",".join(map(str, nodes)) if isinstance(nodes, (list, tuple)) else (nodes or ""),
-                  "subdivisions": int(subdivisions), "cluster": cluster or "", "workers": workers}
+                  "subdivisions": int(subdivisions), "cluster": cluster or "", "workers": workers,
+                  "duration": float(duration)}
     with tempfile.TemporaryDirectory(prefix="flutterlab-report-") as scratch:
         scratch = Path(scratch)
         parameters["results_dir"] = str(Path(results_dir).resolve()) if results_dir else ""

@@ -20,7 +20,8 @@ import numpy as np
 
 from .. import _validate
 from ..errors import AnalysisInputError, ModelError, ModeSelectionError, WindDataError
-from ..defaults import AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, MODEL_BUFFETING_MODES, SUBDIVISIONS
+from ..defaults import (AIR_DENSITY, CONTINUATIONS, DAMPING_RATIO, MODEL_BUFFETING_MODES, PEAK_DURATION,
+                        SUBDIVISIONS)
 from ..derivatives import FlutterDerivatives
 from ..fem import assemble, modal, read_model
 from ..flutter.direct import direct, rayleigh_modal_ratios
@@ -584,6 +585,12 @@ def write_outputs(result, directory) -> list[Path]:
 
 #: Units of the buffeting tables' columns (rms.csv, mean.csv), in their headers.
 BUFFETING_UNITS = {"U": "U (m/s)", "node": "node", "x": "x (m)", "s": "s (m)", "p": "p (m)", "h": "h (m)", "alpha": "alpha (rad)"}
+#: ... and of the expected extremes (``BuffetingResult.peak``): the largest and smallest of each DOF and its
+#: peak factor.
+PEAK_UNITS = {**{key: BUFFETING_UNITS[key] for key in ("U", "node", "x", "s")},
+              **{f"{dof}_{end}": f"{dof} {end} ({unit})" for dof, unit in (("p", "m"), ("h", "m"), ("alpha", "rad"))
+                 for end in ("max", "min")},
+              **{f"g_{dof}": f"g {dof} (-)" for dof in ("p", "h", "alpha")}}
 
 
 def read_wind_inputs(wind_file, coefficients_file=None, incidence=0.0, B=None):
@@ -713,9 +720,28 @@ def _deck_nodes_asked(known_nodes, nodes) -> list:
     return chosen
 
 
-def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
-    """Plain lines: the wind, the RMS response at the chosen nodes per speed (not with ``rms=False``: the
-    report shows it as a table), the convergence."""
+def parse_duration(duration) -> float:
+    """The duration of the expected extremes (s) from the command line: a positive number."""
+    try:
+        value = float(duration)
+    except (TypeError, ValueError):
+        value = np.nan
+    if not (np.isfinite(value) and value > 0):
+        raise AnalysisInputError(f"--duration {duration}: give the duration of the expected extremes in seconds "
+                                 f"(a positive number; default {PEAK_DURATION:g})")
+    return value
+
+
+def extremes_at(result, nodes=None, duration=PEAK_DURATION):
+    """The expected extremes over ``duration`` s (``BuffetingResult.peak``: mean +/- g sigma, Davenport's
+    peak factor g) at the chosen nodes (:func:`nodes_shown`), one row per node and speed."""
+    peak = result.peak(duration)
+    return peak[peak["node"].isin(nodes_shown(result, nodes))].reset_index(drop=True)
+
+
+def describe_buffeting(result, wind, nodes=None, rms=True, duration=PEAK_DURATION) -> list[str]:
+    """Plain lines: the wind, the RMS response and the expected extremes over ``duration`` s at the chosen
+    nodes per speed (not with ``rms=False``: the report shows them as tables), the convergence."""
     c = wind.coefficients
     lines = [f"wind {wind.path}: {wind.turbulence.summary()}, admittance {result.inputs['admittance']}" + (
                  (f", coherence on {result.inputs['subdivisions']} sub-intervals between deck nodes"
@@ -740,6 +766,14 @@ def describe_buffeting(result, wind, nodes=None, rms=True) -> list[str]:
         for row in rows.itertuples():
             lines.append(f"  {row.U:8.4g}  {row.p:10.4g}  {row.h:10.4g}  {row.alpha:12.4g}  "
                          f"{row.alpha * c.B / 2:13.4g}")
+        extremes = extremes_at(result, [node], duration)
+        lines.append(f"expected extremes at node {node} over {duration:g} s (mean +/- g RMS, Davenport's peak "
+                     f"factor g):")
+        lines.append(f"  {'U (m/s)':>8}  {'p min (m)':>10}  {'p max (m)':>10}  {'h min (m)':>10}  {'h max (m)':>10}  "
+                     f"{'alpha min (rad)':>15}  {'alpha max (rad)':>15}")
+        for row in extremes.itertuples():
+            lines.append(f"  {row.U:8.4g}  {row.p_min:10.4g}  {row.p_max:10.4g}  {row.h_min:10.4g}  "
+                         f"{row.h_max:10.4g}  {row.alpha_min:15.4g}  {row.alpha_max:15.4g}")
     lines.append(f"frequency axis: {result.frequencies.shape[1]} frequencies per speed; the largest change of an "
                  f"RMS when every other one is dropped: {100 * result.convergence:.2g} %")
     return lines
@@ -759,17 +793,20 @@ def _labels(labels) -> str:
     return ", ".join(labels) if len(labels) <= DAMPING_SHOWN else ", ".join(labels[:DAMPING_SHOWN]) + ", ..."
 
 
-def write_buffeting_outputs(result, directory, nodes=None) -> list[Path]:
-    """``rms.csv``, ``mean.csv`` (headers with units, :data:`BUFFETING_UNITS`), ``rms.png`` (RMS against
-    U and along the deck) and ``spectra.png`` (the response PSD at the first chosen node) in ``directory``."""
+def write_buffeting_outputs(result, directory, nodes=None, duration=PEAK_DURATION) -> list[Path]:
+    """``rms.csv``, ``mean.csv`` (headers with units, :data:`BUFFETING_UNITS`), ``peak.csv`` (the expected
+    extremes over ``duration`` s at every node, :data:`PEAK_UNITS`), ``rms.png`` (RMS against U and along the
+    deck) and ``spectra.png`` (the response PSD at the first chosen node) in ``directory``."""
     import matplotlib.pyplot as plt
 
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, table in (("rms", result.rms), ("mean", result.mean)):
+    for name, table in (("rms", result.rms.rename(columns=BUFFETING_UNITS)),
+                        ("mean", result.mean.rename(columns=BUFFETING_UNITS)),
+                        ("peak", result.peak(duration).rename(columns=PEAK_UNITS))):
         path = directory / f"{name}.csv"
-        table.rename(columns=BUFFETING_UNITS).to_csv(path, index=False, float_format="%.10g")
+        table.to_csv(path, index=False, float_format="%.10g")
         written.append(path)
     node = nodes_shown(result, nodes)[0]
     for name, figure in (("rms", result.plot(node)), ("spectra", result.plot_spectra(node))):
@@ -800,8 +837,8 @@ class BuffetingReport:
     dropped: list
     limit: float
 
-    def lines(self, nodes=None, rms=True) -> list[str]:
-        lines = describe_buffeting(self.result, self.wind, nodes, rms=rms)
+    def lines(self, nodes=None, rms=True, duration=PEAK_DURATION) -> list[str]:
+        lines = describe_buffeting(self.result, self.wind, nodes, rms=rms, duration=duration)
         if self.dropped:
             lines.append(f"speeds left out, at or above 97 % of the p-k onset / divergence speed "
                          f"{self.limit:.4g} m/s: {', '.join(f'{U:g}' for U in self.dropped)} m/s")

@@ -13,8 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-#: The default duration of the extremes (s): 10 minutes.
-DEFAULT_DURATION = 600.0
+from ..defaults import PEAK_DURATION as DEFAULT_DURATION  # the default duration of the extremes (s): 10 minutes
 EULER_GAMMA = 0.5772156649
 
 
