@@ -693,7 +693,7 @@ def test_check_counts_the_rows_gives_units_and_a_models_frequencies(capsys):
 
 @pytest.mark.parametrize("wind, words", [
     ([0.5, 0.75 ** 0.5, 0.0], "up to 30 degrees off the normal to the deck (element 1)"),
-    ([0.0, 0.75 ** 0.5, 0.5], "inclined up to 30 degrees to the deck's horizontal (element 1"),
+    ([0.0, 0.75 ** 0.5, 0.5], "inclined up to 30 degrees to the deck's horizontal, normal to its 'up' (element 1)"),
 ])
 def test_a_wind_off_the_normal_to_the_deck_is_said_and_gives_the_normal_winds_speeds(tmp_path, capsys, wind, words):
     """A skewed or inclined wind was taken without a word: each element takes the wind's direction

@@ -37,16 +37,21 @@ def _library(modes_path, table, wind_path, speeds, reader=Modes.from_json, **opt
                                        admittance=wind.admittance, **options)
 
 
-def _printed(out, node):
-    """The rows of the printed table of ``node``: U, p, h, alpha."""
-    block = out.split(f"RMS buffeting response at node {node} ")[1].splitlines()[2:]
+def _printed_table(out, heading, columns):
+    """The numbers of the table printed under ``heading``: its rows of ``columns`` cells, the first a speed."""
+    block = out.split(heading)[1].splitlines()[2:]
     rows = []
     for line in block:
         cells = line.split()
-        if len(cells) != 5 or not re.match(r"^[0-9.]+$", cells[0]):
+        if len(cells) != columns or not re.match(r"^[0-9.]+$", cells[0]):
             break
-        rows.append([float(c) for c in cells[:4]])
+        rows.append([float(c) for c in cells])
     return np.array(rows)
+
+
+def _printed(out, node):
+    """The rows of the printed RMS of ``node``: U, p, h, alpha."""
+    return _printed_table(out, f"RMS buffeting response at node {node} ", 5)[:, :4]
 
 
 def test_full_bridge_prints_the_rms_at_the_chosen_nodes_and_writes_tables_and_plots(tmp_path, capsys):
@@ -92,14 +97,7 @@ def test_full_bridge_prints_the_rms_at_the_chosen_nodes_and_writes_tables_and_pl
 
 def _printed_extremes(out, node):
     """The rows of the printed extremes of ``node``: U, p min, p max, h min, h max, alpha min, alpha max."""
-    block = out.split(f"expected extremes at node {node} over 600 s")[1].splitlines()[2:]
-    rows = []
-    for line in block:
-        cells = line.split()
-        if len(cells) != 7 or not re.match(r"^[0-9.]+$", cells[0]):
-            break
-        rows.append([float(c) for c in cells])
-    return np.array(rows)
+    return _printed_table(out, f"expected extremes at node {node} over 600 s", 7)
 
 
 def test_midspan_by_default_and_a_coefficient_table_replaces_the_wind_files(tmp_path, capsys):

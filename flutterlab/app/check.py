@@ -171,22 +171,23 @@ def wind_angle_notes(model) -> list[str]:
     lines = []
     for k, deck in enumerate(model.decks):
         rows = angles[angles["deck"] == k]
-        if not len(rows):
-            continue
-        name = deck.name or k
-        skew = rows.loc[rows["skew_deg"].idxmax()]
-        if skew["skew_deg"] > WIND_ANGLE_NOTED:
-            lines.append(f"wind of deck {name}: up to {skew['skew_deg']:.3g} degrees off the normal to the deck "
-                         f"(element {int(skew['element'])}); each element takes the wind's direction normal to it "
-                         "at the full speed U, so the speeds are those of the wind's normal component (by the "
-                         "cosine rule, a wind skewed by beta reaches them at U / cos beta)")
-        tilt = rows.loc[rows["inclination_deg"].idxmax()]
-        if tilt["inclination_deg"] > WIND_ANGLE_NOTED:
-            lines.append(f"wind of deck {name}: inclined up to {tilt['inclination_deg']:.3g} degrees to the deck's "
-                         f"horizontal (element {int(tilt['element'])}, normal to its 'up'); lift and drag act normal "
-                         "to and along the wind, as if the section were at that incidence: give a horizontal "
-                         "wind, and the incidence through the derivative table")
+        for column, what, consequence in _WIND_ANGLE_NOTES if len(rows) else ():
+            worst = rows.loc[rows[column].idxmax()]
+            if worst[column] > WIND_ANGLE_NOTED:
+                lines.append(f"wind of deck {deck.name or k}: {what.format(angle=worst[column])} (element "
+                             f"{int(worst['element'])}); {consequence}")
     return lines
+
+
+#: What :func:`wind_angle_notes` says of each angle: its column, the angle, and what the analysis makes of it.
+_WIND_ANGLE_NOTES = (
+    ("skew_deg", "up to {angle:.3g} degrees off the normal to the deck",
+     "each element takes the wind's direction normal to it at the full speed U, so the speeds are those of the "
+     "wind's normal component (by the cosine rule, a wind skewed by beta reaches them at U / cos beta)"),
+    ("inclination_deg", "inclined up to {angle:.3g} degrees to the deck's horizontal, normal to its 'up'",
+     "lift and drag act normal to and along the wind, as if the section were at that incidence: give a "
+     "horizontal wind, and the incidence through the derivative table"),
+)
 
 
 def _check_model(path, missing="error", extrapolate="raise") -> list[str]:
