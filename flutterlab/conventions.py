@@ -106,23 +106,28 @@ def section_directions(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck elemen
     return -d_up, d_p, _cross(d_up, d_p)
 
 
-def wind_angles(axis, wind, up=(0.0, 0.0, 1.0)) -> tuple[float, float]:
+def wind_angles(axis, wind, up=(0.0, 0.0, 1.0)):
     """``(skew, inclination)`` in degrees of a mean wind to a deck strip (:func:`section_directions`).
 
     ``skew`` is the wind's angle to the plane normal to the element axis, ``arcsin |w . e_x|``: the
     strip takes only the wind's direction in that plane, ``d_p``, at the full speed U.  ``inclination``
     is the angle of ``d_p`` to the strip's horizontal, the plane normal to ``up`` (made normal to
     ``e_x``): the h axis is normal to the wind, so the section is analysed tilted by it.  Both are 0
-    for a horizontal wind normal to the deck.
+    for a horizontal wind normal to the deck.  Vectors (3,) give two floats; stacks (n, 3), broadcast
+    against each other, two arrays (n,).
     """
-    e_x = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    w = np.asarray(wind, dtype=float) / np.linalg.norm(wind)
-    along = float(np.clip(abs(w @ e_x), 0.0, 1.0))
-    w_perp = w - (w @ e_x) * e_x
+    def unit(v):
+        v = np.asarray(v, dtype=float)
+        return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+    e_x, w = unit(axis), unit(wind)
+    along = np.sum(w * e_x, axis=-1)
+    w_perp = unit(w - along[..., None] * e_x)
     u = np.asarray(up, dtype=float)
-    u_perp = u - (u @ e_x) * e_x
-    tilt = abs(w_perp @ u_perp) / (np.linalg.norm(w_perp) * np.linalg.norm(u_perp))
-    return float(np.degrees(np.arcsin(along))), float(np.degrees(np.arcsin(np.clip(tilt, 0.0, 1.0))))
+    u_perp = unit(u - np.sum(u * e_x, axis=-1)[..., None] * e_x)
+    tilt = np.abs(np.sum(w_perp * u_perp, axis=-1))
+    skew, inclination = (np.degrees(np.arcsin(np.clip(value, 0.0, 1.0))) for value in (np.abs(along), tilt))
+    return (float(skew), float(inclination)) if skew.ndim == 0 else (skew, inclination)
 
 
 def section_motion_matrix(axis, wind, up=(0.0, 0.0, 1.0), where: str = "deck element") -> np.ndarray:

@@ -78,6 +78,10 @@ def test_wind_angles_are_the_skew_in_plan_and_the_inclination_in_any_frame(seed)
     assert skew == pytest.approx(np.degrees(np.arcsin(abs(np.cos(gamma) * np.sin(beta)))), abs=1e-9)
     assert inclination == pytest.approx(np.degrees(np.arctan(abs(np.tan(gamma) / np.cos(beta)))), abs=1e-9)
     assert wind_angles((1, 0, 0), (0, -1, 0)) == (0.0, 0.0)
+    # a stack of strips (a model's deck elements at once) gives each strip's angles
+    stacked = wind_angles(np.stack([R @ [1, 0, 0], [1.0, 0, 0]]), np.stack([R @ wind, [0.0, -1, 0]]),
+                          np.stack([R @ [0, 0, 1], [0.0, 0, 1]]))
+    np.testing.assert_allclose(np.transpose(stacked), [[skew, inclination], [0.0, 0.0]], rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("seed", range(8))

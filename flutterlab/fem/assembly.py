@@ -388,11 +388,15 @@ class Assembly:
     def wind_angles(self) -> pd.DataFrame:
         """One row per deck element: ``element, deck`` (index in ``model.decks``), ``skew_deg`` and
         ``inclination_deg`` of its deck's mean wind to it (:func:`flutterlab.conventions.wind_angles`)."""
-        rows = [(beam.id, self.model.decks.index(beam.deck),
-                 *wind_angles(self.model.nodes[beam.nodes[1]] - self.model.nodes[beam.nodes[0]], beam.deck.wind,
-                              beam.up))
-                for beam in self._beams if beam.deck is not None]
-        return pd.DataFrame(rows, columns=["element", "deck", "skew_deg", "inclination_deg"])
+        decks, nodes = self.model.decks, self.model.nodes  # ``decks`` is found anew at each access
+        index = {id(deck): k for k, deck in enumerate(decks)}
+        beams = [beam for beam in self._beams if beam.deck is not None]
+        axes = np.array([nodes[beam.nodes[1]] - nodes[beam.nodes[0]] for beam in beams]).reshape(-1, 3)
+        winds = np.array([beam.deck.wind for beam in beams], dtype=float).reshape(-1, 3)
+        ups = np.array([beam.up for beam in beams], dtype=float).reshape(-1, 3)
+        skew, inclination = wind_angles(axes, winds, ups) if beams else (np.empty(0), np.empty(0))
+        return pd.DataFrame({"element": [beam.id for beam in beams], "deck": [index[id(b.deck)] for b in beams],
+                             "skew_deg": skew, "inclination_deg": inclination})
 
     def aero_terms(self, kind: str = "consistent") -> list[AeroTerm]:
         """One :class:`~flutterlab.aero.AeroTerm` per deck: 18 sparse complex (n, n) bases.
