@@ -19,7 +19,7 @@ from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import direct, multimode
 from flutterlab.flutter.direct import ACCURACY, rayleigh_coefficients, rayleigh_modal_ratios
 
-from shipped import THREE_SPAN, three_span_turned_in_plan
+from shipped import THREE_SPAN, turned_in_plan
 
 MODEL = Path(__file__).resolve().parents[1] / "data" / "models" / "cantilever_airfoil.json"
 #: Table 2, 'Present' columns: modes combined -> (U_f m/s, omega_f rad/s).
@@ -272,7 +272,7 @@ def test_a_cable_stayed_bridge_turned_in_plan_has_the_same_roots(tmp_path):
     the same natural frequencies and multi-mode roots, through the stays' geometric stiffness, the pylons
     and the supports' global DOFs, which the cantilever's invariance tests do not have."""
     K = np.geomspace(0.4, 1.2, 5)
-    modes = [modal(read_model(path), 12) for path in (THREE_SPAN, three_span_turned_in_plan(tmp_path))]
+    modes = [modal(read_model(path), 12) for path in (THREE_SPAN, turned_in_plan(THREE_SPAN, tmp_path))]
     np.testing.assert_allclose(modes[1].omega, modes[0].omega, rtol=1e-10)
     assert list(modes[1].labels) == list(modes[0].labels)
     roots = [_sorted_roots(multimode(m, rho=1.25, K=K)) for m in modes]

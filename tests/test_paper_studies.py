@@ -23,7 +23,7 @@ from flutterlab.fem import Deck, modal, Model, read_model, Section
 from flutterlab.flutter import multimode
 from flutterlab.modes import Modes
 
-from shipped import three_span_turned_in_plan
+from shipped import turned_in_plan
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 AIRFOIL = DATA / "models" / "cantilever_airfoil.json"
@@ -344,16 +344,29 @@ def test_region_labels_of_a_symmetric_bridge_are_its_classification():
     np.testing.assert_allclose(shares, 1.0, rtol=1e-12)
 
 
-def test_region_labels_are_by_the_position_along_the_deck_whatever_its_direction_in_plan(tmp_path):
-    """The spans are given along the deck: laid along y, the bridge's regions were chosen by x = 0 at
-    every deck node (all in the side span starting at 0) and its pylons, at x = 0 too, by none."""
-    spans = dict(main_span=(130.0, 515.0), side_spans={"SS": (0.0, 130.0), "LS": (515.0, 645.0)},
-                 pylons={"HP": 130.0, "LP": 515.0})
-    along_x, along_y = read_model(THREE_SPAN), read_model(three_span_turned_in_plan(tmp_path))
-    tables = [paper.region_labels(modal(model, 8), model, **spans) for model in (along_x, along_y)]
+ASYMMETRIC = DATA / "models" / "asymmetric_cable_stayed.json"
+
+
+@pytest.mark.parametrize("model_file, n_modes, spans", [
+    # its first 8 (modes 11 and 12, the side spans' torsion, have one frequency: which combination of the two
+    # the eigensolver returns, and so their labels, is round-off's, whatever the direction)
+    (THREE_SPAN, 8, dict(main_span=(130.0, 515.0), side_spans={"SS": (0.0, 130.0), "LS": (515.0, 645.0)},
+                          pylons={"HP": 130.0, "LP": 515.0})),
+    # notebook 04's regions; its pylon modes (HP-L-A-1, LP-L-A-1, ...) move across the bridge
+    (ASYMMETRIC, 30, dict(main_span=(282.0, 792.0), side_spans={"LS": (0.0, 282.0), "SS": (792.0, 1004.0)},
+                          pylons={"HP": 282.0, "LP": 792.0})),
+])
+def test_region_labels_are_by_the_deck_whatever_its_direction_in_plan(tmp_path, model_file, n_modes, spans):
+    """The spans are given along the deck, and a pylon mode's letter by its motion across or along the deck:
+    laid along y, every deck node was in the side span starting at 0 (x = 0 at all of them) and no node on a
+    pylon, and a pylon swaying across the bridge was called V (its motion along global x)."""
+    along_x, along_y = read_model(model_file), read_model(turned_in_plan(model_file, tmp_path))
+    tables = [paper.region_labels(modal(model, n_modes), model, **spans) for model in (along_x, along_y)]
     assert list(tables[1]["label"]) == list(tables[0]["label"])
     shares = [table.filter(like="energy_") for table in tables]
     np.testing.assert_allclose(shares[1], shares[0], rtol=0, atol=1e-6)
+    if model_file == ASYMMETRIC:
+        assert {"HP-L-A-1", "LP-L-A-1"} <= set(tables[1]["label"])
 
 
 def test_region_labels_need_fe_shapes(full_bridge):

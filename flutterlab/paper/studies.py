@@ -318,7 +318,10 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
         raise ModeSelectionError("region_labels: the modes carry no FE shapes (use flutterlab.fem.modal)")
     asm = assemble(model)
     full = asm.expand(modes.shapes)
-    energy = full * np.asarray(asm.M_full @ full)  # (6 n_nodes, m)
+    inertial = np.asarray(asm.M_full @ full)
+    energy = full * inertial  # (6 n_nodes, m)
+    # across the bridge, for a pylon's motion: horizontal and normal to the deck's axis in plan
+    across = np.cross([0.0, 0.0, 1.0], _deck_axis_in_plan(asm))
     region_of = _node_regions(model, main_span, side_spans, pylons)
     names = [""] + list(side_spans) + list(pylons)
     node_region = np.array([region_of[node] for node in asm.node_ids], dtype=object)
@@ -328,6 +331,7 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     shares = {name: value / total for name, value in shares.items()}
     deck = modes.deck_shapes
     x = deck.xyz @ _deck_axis_in_plan(asm)
+    node_of_row = np.arange(full.shape[0]) // 6
     spans = {"": main_span, **side_spans}
     rows, counts = [], {}
     for r in np.argsort(modes.omega, kind="stable"):
@@ -343,9 +347,14 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
                          inertia=None if deck.inertia is None else deck.inertia[inside])
         if region in pylons:
             rows_p = np.flatnonzero(row_region == region)
-            by_dof = [energy[rows_p[(rows_p % 6) == k], r].sum() for k in range(6)]
-            letter = "L" if by_dof[1] >= max(by_dof[0] + by_dof[2], sum(by_dof[3:])) else (
-                "V" if by_dof[0] + by_dof[2] >= sum(by_dof[3:]) else "T")
+            # the translations' energy across the bridge and the rest of it (along it and vertical), and the
+            # rotations': by the deck's axis in plan, not by global x and y
+            first = 6 * np.unique(node_of_row[rows_p])[:, None] + np.arange(3)      # (pylon nodes, 3)
+            lateral = float(np.sum((full[first, r] @ across) * (inertial[first, r] @ across)))
+            translation = float(energy[first, r].sum())
+            rotation = float(energy[rows_p[(rows_p % 6) >= 3], r].sum())
+            letter = "L" if lateral >= max(translation - lateral, rotation) else (
+                "V" if translation - lateral >= rotation else "T")
         else:
             letter = DOMINANT[int(np.argmax(energy_measures(sub, modes.B_ref or 0.0)[:, 0]))]
         component = COMPONENTS[DOMINANT.index(letter)]
