@@ -363,8 +363,9 @@ def test_plots_of_a_two_dof_section_label_what_it_moves():
     # the speeds' legend beside the panels, not over the spectra
     assert not any(axis.get_legend() for axis in spectra.axes)
     assert [t.get_text() for t in spectra.legends[0].get_texts()] == ["15 m/s", "30 m/s"]
-    # a section has one station: the RMS against U, and no empty along-the-deck row
-    assert len(rms.axes) == 3 and all(axis.get_lines() for axis in rms.axes)
+    # a section has one station: the RMS against U, and no empty along-the-deck row; no line at zero for p
+    assert len(rms.axes) == 3 and all(axis.get_lines() for axis in rms.axes[1:])
+    assert not rms.axes[0].get_lines() and "no p response" in rms.axes[0].texts[0].get_text()
     plt.close("all")
 
 

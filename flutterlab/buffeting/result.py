@@ -141,7 +141,8 @@ class BuffetingResult:
     def plot(self, node=None):
         """RMS against U at ``node`` (default midspan) and, on a deck of more than one station, along
         the deck (against s, one line per deck and speed) at every U (the speeds' legend outside the
-        panels); returns the Figure.  A section model has one station, so only the first row."""
+        panels); returns the Figure.  A section model has one station, so only the first row; a DOF no mode
+        moves (a 2-DOF section's p) is said so in its panels."""
         import matplotlib.pyplot as plt
 
         station = self._station(node)
@@ -151,8 +152,15 @@ class BuffetingResult:
         units = {"p": "m", "h": "m", "alpha": "rad"}
         at = self.rms[self.rms["node"] == self.nodes[station]]
         for i, dof in enumerate(DOFS):
-            axes[0, i].plot(at["U"], at[dof], "o-")
             axes[0, i].set(xlabel="U (m/s)", ylabel=f"RMS {dof} ({units[dof]})", title=f"node {self.nodes[station]}")
+            if not (self.rms[dof] > 0).any():  # a DOF the modes do not move (a 2-DOF section's p): said, not drawn
+                for axis in axes[:, i]:
+                    axis.text(0.5, 0.5, f"no {dof} response", ha="center", transform=axis.transAxes)
+                    axis.set(xticks=[], yticks=[])
+                if along:
+                    axes[1, i].set(xlabel="s, along the deck (m)", title="along the deck")
+                continue
+            axes[0, i].plot(at["U"], at[dof], "o-")
             if along:
                 for U, rows in self.rms.groupby("U"):
                     line = None
@@ -162,8 +170,9 @@ class BuffetingResult:
                                                 line.get_color(), label=None if line is not None else f"{U:g} m/s")
                 axes[1, i].set(xlabel="s, along the deck (m)", ylabel=f"RMS {dof} ({units[dof]})",
                                title="along the deck")
-        if along:
-            fig.legend(*axes[1, 0].get_legend_handles_labels(), loc="outside right lower", fontsize="small",
+        with_lines = [axis for axis in axes[1] if axis.get_lines()] if along else []
+        if with_lines:
+            fig.legend(*with_lines[0].get_legend_handles_labels(), loc="outside right lower", fontsize="small",
                        title="U")
         return fig
 
