@@ -233,6 +233,10 @@ def test_coherence_interpolation_and_result_api(bridge_inputs):
     g = peak.loc[peak["node"] == 36, "g_h"]
     assert (g > 3.0).all() and (g < 4.5).all()
     assert peak.attrs["duration"] == 600.0
+    assert result.peak(np.int64(600)).equals(peak)  # any number of seconds
+    for duration in (0, -600.0, np.nan, "ten minutes", None):
+        with pytest.raises(AnalysisInputError, match="the duration must be a positive number of seconds"):
+            result.peak(duration)
 
 
 def test_coherence_integral_converges_to_the_closed_form_of_a_uniform_deck():

@@ -117,9 +117,14 @@ class BuffetingResult:
 
         Columns U, node, x, s and, per DOF, ``{dof}_max``, ``{dof}_min`` and the peak factor ``g_{dof}``.
         """
-        if not (isinstance(duration, (int, float)) and np.isfinite(duration) and duration > 0):
+        try:
+            seconds = float(duration)
+        except (TypeError, ValueError):
+            seconds = np.nan
+        if not (np.isfinite(seconds) and seconds > 0):
             raise AnalysisInputError(f"buffeting peak: the duration must be a positive number of seconds, got "
                                      f"{duration!r}")
+        duration = seconds
         with np.errstate(invalid="ignore", divide="ignore"):
             nu = np.sqrt(np.where(self._variance > 0, self._m2 / self._variance, 0.0))
         g = davenport_peak_factor(nu, duration)
