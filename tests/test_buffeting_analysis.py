@@ -235,7 +235,7 @@ def test_coherence_interpolation_and_result_api(bridge_inputs):
     assert peak.attrs["duration"] == 600.0
     assert result.peak(np.int64(600)).equals(peak)  # any number of seconds
     for duration in (0, -600.0, np.nan, "ten minutes", None):
-        with pytest.raises(AnalysisInputError, match="the duration must be a positive number of seconds"):
+        with pytest.raises(AnalysisInputError, match="must be a positive number of seconds"):
             result.peak(duration)
 
 

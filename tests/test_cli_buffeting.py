@@ -245,8 +245,8 @@ def test_a_models_damping_is_one_rayleigh_ratio_and_not_none(tmp_path, capsys, d
     ({"--thresholds": "0,0.5"}, ["--thresholds: 0.5 is not a plausible damping ratio", "for 0.5 %, give 0.005"]),
     ({"--use": ""}, ["--use '' names no mode", "leave --use out"]),
     ({"--use": "1,4"}, ["'1,4': 4 is no mode number", "there are 3 modes, numbered 1 to 3"]),
-    ({"--duration": "0"}, ["--duration 0: give the duration of the expected extremes in seconds"]),
-    ({"--duration": "ten"}, ["--duration ten: give the duration"]),
+    ({"--duration": "0"}, ["--duration 0: the duration of the expected extremes must be a positive number of seconds"]),
+    ({"--duration": "ten"}, ["--duration ten: the duration of the expected extremes"]),
 ])
 def test_bad_input_exits_1_with_the_message(tmp_path, capsys, change, words):
     broken = tmp_path / "broken.json"

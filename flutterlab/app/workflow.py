@@ -722,14 +722,9 @@ def _deck_nodes_asked(known_nodes, nodes) -> list:
 
 def parse_duration(duration) -> float:
     """The duration of the expected extremes (s) from the command line: a positive number."""
-    try:
-        value = float(duration)
-    except (TypeError, ValueError):
-        value = np.nan
-    if not (np.isfinite(value) and value > 0):
-        raise AnalysisInputError(f"--duration {duration}: give the duration of the expected extremes in seconds "
-                                 f"(a positive number; default {PEAK_DURATION:g})")
-    return value
+    from ..buffeting.peak import checked_duration  # the buffeting package, loaded only for a buffeting run
+
+    return checked_duration(duration, "--duration")
 
 
 def extremes_at(result, nodes=None, duration=PEAK_DURATION):

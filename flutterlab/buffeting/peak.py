@@ -14,6 +14,20 @@ from __future__ import annotations
 import numpy as np
 
 from ..defaults import PEAK_DURATION as DEFAULT_DURATION  # the default duration of the extremes (s): 10 minutes
+from ..errors import AnalysisInputError
+
+
+def checked_duration(duration, where="buffeting peak: duration") -> float:
+    """``duration`` in seconds (a number, or text of one), positive and finite; else an AnalysisInputError
+    that starts with ``where`` (the argument's name as the caller knows it)."""
+    try:
+        seconds = float(duration)
+    except (TypeError, ValueError):
+        seconds = np.nan
+    if not (np.isfinite(seconds) and seconds > 0):
+        raise AnalysisInputError(f"{where} {duration}: the duration of the expected extremes must be a positive "
+                                 f"number of seconds (default {DEFAULT_DURATION:g})")
+    return seconds
 EULER_GAMMA = 0.5772156649
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import AnalysisInputError
-from .peak import DEFAULT_DURATION, davenport_peak_factor
+from .peak import DEFAULT_DURATION, checked_duration, davenport_peak_factor
 
 #: Output DOFs, in the order of the tables' columns (m, m, rad).
 DOFS = ("p", "h", "alpha")
@@ -117,14 +117,7 @@ class BuffetingResult:
 
         Columns U, node, x, s and, per DOF, ``{dof}_max``, ``{dof}_min`` and the peak factor ``g_{dof}``.
         """
-        try:
-            seconds = float(duration)
-        except (TypeError, ValueError):
-            seconds = np.nan
-        if not (np.isfinite(seconds) and seconds > 0):
-            raise AnalysisInputError(f"buffeting peak: the duration must be a positive number of seconds, got "
-                                     f"{duration!r}")
-        duration = seconds
+        duration = checked_duration(duration)
         with np.errstate(invalid="ignore", divide="ignore"):
             nu = np.sqrt(np.where(self._variance > 0, self._m2 / self._variance, 0.0))
         g = davenport_peak_factor(nu, duration)
