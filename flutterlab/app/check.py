@@ -159,9 +159,20 @@ CHECK_MODES = 8
 
 
 #: A deck's mean wind more than this many degrees off the normal to one of its elements, or inclined to
-#: the element's horizontal, is said so where the model is described (a curved deck's wind is off the
-#: normal to most elements: a degree is about the chord of a 57-element circle).
+#: the element's horizontal, is said so where the model is described (a deck curved in plan meets one wind
+#: at a skew of up to half its arc's angle, which is said too).
 WIND_ANGLE_NOTED = 1.0
+
+
+#: What :func:`wind_angle_notes` says of each angle: its column, the angle, and what the analysis makes of it.
+_WIND_ANGLE_NOTES = (
+    ("skew_deg", "up to {angle:.3g} degrees off the normal to the deck",
+     "each element takes the wind's direction normal to it at the full speed U, so the speeds are those of the "
+     "wind's normal component (by the cosine rule, a wind skewed by beta reaches them at U / cos beta)"),
+    ("inclination_deg", "inclined up to {angle:.3g} degrees to the deck's horizontal, normal to its 'up'",
+     "lift and drag act normal to and along the wind, as if the section were at that incidence: give a "
+     "horizontal wind, and the incidence through the derivative table"),
+)
 
 
 def wind_angle_notes(model) -> list[str]:
@@ -177,17 +188,6 @@ def wind_angle_notes(model) -> list[str]:
                 lines.append(f"wind of deck {deck.name or k}: {what.format(angle=worst[column])} (element "
                              f"{int(worst['element'])}); {consequence}")
     return lines
-
-
-#: What :func:`wind_angle_notes` says of each angle: its column, the angle, and what the analysis makes of it.
-_WIND_ANGLE_NOTES = (
-    ("skew_deg", "up to {angle:.3g} degrees off the normal to the deck",
-     "each element takes the wind's direction normal to it at the full speed U, so the speeds are those of the "
-     "wind's normal component (by the cosine rule, a wind skewed by beta reaches them at U / cos beta)"),
-    ("inclination_deg", "inclined up to {angle:.3g} degrees to the deck's horizontal, normal to its 'up'",
-     "lift and drag act normal to and along the wind, as if the section were at that incidence: give a "
-     "horizontal wind, and the incidence through the derivative table"),
-)
 
 
 def _check_model(path, missing="error", extrapolate="raise") -> list[str]:

@@ -753,7 +753,9 @@ def describe_buffeting(result, wind, nodes=None, rms=True, duration=PEAK_DURATIO
     elif getattr(result, "pk", None) is not None and result.pk.attrs.get("message"):
         # no onset: what the p-k searched, per branch (a branch leaves the derivative table at its own speed)
         lines.extend(line.rstrip() for line in result.pk.attrs["message"].split("\n"))
-    for node in nodes_shown(result, nodes) if rms else []:
+    shown = nodes_shown(result, nodes) if rms else []
+    extremes = extremes_at(result, shown, duration) if shown else None  # one peak() for every node shown
+    for node in shown:
         rows = result.rms[result.rms["node"] == node]
         lines.append(f"RMS buffeting response at node {node} (x = {rows['x'].iloc[0]:g} m, "
                      f"s = {rows['s'].iloc[0]:g} m along the deck):")
@@ -761,12 +763,11 @@ def describe_buffeting(result, wind, nodes=None, rms=True, duration=PEAK_DURATIO
         for row in rows.itertuples():
             lines.append(f"  {row.U:8.4g}  {row.p:10.4g}  {row.h:10.4g}  {row.alpha:12.4g}  "
                          f"{row.alpha * c.B / 2:13.4g}")
-        extremes = extremes_at(result, [node], duration)
         lines.append(f"expected extremes at node {node} over {duration:g} s (mean +/- g RMS, Davenport's peak "
                      f"factor g):")
         lines.append(f"  {'U (m/s)':>8}  {'p min (m)':>10}  {'p max (m)':>10}  {'h min (m)':>10}  {'h max (m)':>10}  "
                      f"{'alpha min (rad)':>15}  {'alpha max (rad)':>15}")
-        for row in extremes.itertuples():
+        for row in extremes[extremes["node"] == node].itertuples():
             lines.append(f"  {row.U:8.4g}  {row.p_min:10.4g}  {row.p_max:10.4g}  {row.h_min:10.4g}  "
                          f"{row.h_max:10.4g}  {row.alpha_min:15.4g}  {row.alpha_max:15.4g}")
     lines.append(f"frequency axis: {result.frequencies.shape[1]} frequencies per speed; the largest change of an "

@@ -258,14 +258,13 @@ def _deck_axis_in_plan(asm) -> np.ndarray:
     return np.array([chord[0], chord[1], 0.0])
 
 
-def _node_regions(model, main_span, side_spans, pylons, tolerance=1e-6) -> dict[int, str]:
+def _node_regions(model, axis, main_span, side_spans, pylons, tolerance=1e-6) -> dict[int, str]:
     """Region of every node: "" (main-span deck), a side-span prefix, a pylon prefix, or "other".
 
-    Deck nodes go by their position along the deck's axis (:func:`_deck_axis_in_plan`); rigid-link
+    Deck nodes go by their position along ``axis``, the deck's in plan (:func:`_deck_axis_in_plan`); rigid-link
     slaves (stay anchorages) follow their master; every other node belongs to the pylon whose position
     it shares (to ``tolerance`` of the span)."""
     asm = assemble(model)
-    axis = _deck_axis_in_plan(asm)
     deck_nodes = set(int(n) for n in asm.deck_stations()["node"])
     span = max(abs(main_span[1] - main_span[0]), 1.0)
     region = {}
@@ -320,9 +319,9 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     full = asm.expand(modes.shapes)
     inertial = np.asarray(asm.M_full @ full)
     energy = full * inertial  # (6 n_nodes, m)
-    # across the bridge, for a pylon's motion: horizontal and normal to the deck's axis in plan
-    across = np.cross([0.0, 0.0, 1.0], _deck_axis_in_plan(asm))
-    region_of = _node_regions(model, main_span, side_spans, pylons)
+    axis = _deck_axis_in_plan(asm)
+    across = np.cross([0.0, 0.0, 1.0], axis)  # for a pylon's motion: horizontal, normal to the deck's axis
+    region_of = _node_regions(model, axis, main_span, side_spans, pylons)
     names = [""] + list(side_spans) + list(pylons)
     node_region = np.array([region_of[node] for node in asm.node_ids], dtype=object)
     row_region = np.repeat(node_region, 6)
@@ -330,7 +329,7 @@ def region_labels(modes, model, main_span, side_spans, pylons) -> pd.DataFrame:
     total = sum(shares.values())
     shares = {name: value / total for name, value in shares.items()}
     deck = modes.deck_shapes
-    x = deck.xyz @ _deck_axis_in_plan(asm)
+    x = deck.xyz @ axis
     node_of_row = np.arange(full.shape[0]) // 6
     spans = {"": main_span, **side_spans}
     rows, counts = [], {}
